@@ -1,1 +1,4 @@
-# (filled in by the stage's issue)
+# Verification: the numerics against analytic solutions and the paper's model statements.
+add_subdirectory(shape)    # membrane energies, k_B-B mapping, Appendix A shape (issue 3)
+add_subdirectory(mps)      # Couette / Poiseuille / two-layer / convergence / incompressibility (issue 4)
+add_subdirectory(coupled)  # the coupled cell: area, density, impermeability (issues 5, 9)
