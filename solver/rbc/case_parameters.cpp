@@ -1,0 +1,196 @@
+#include "solver/rbc/case_parameters.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace rbc::coupled {
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+using P = CaseParameters;
+
+KeyInfo real(std::string name, std::string unit, double P::*m, double min, double max, bool min_open,
+             std::string description, bool affects_state = true, std::string note = {}) {
+  KeyInfo k{std::move(name), std::move(unit), KeyKind::real, m, min, max, min_open, {}, std::move(note),
+            affects_state, std::move(description)};
+  return k;
+}
+KeyInfo integer(std::string name, std::string unit, long P::*m, double min, double max,
+                std::string description, bool affects_state = true) {
+  return KeyInfo{std::move(name), std::move(unit), KeyKind::integer, m, min, max, false, {}, {},
+                 affects_state, std::move(description)};
+}
+
+std::vector<KeyInfo> make_table() {
+  std::vector<KeyInfo> t;
+  // Membrane
+  t.push_back(real("ca_b", "1", &P::ca_b, 0.0, 1e6, true,
+                   "bending capillary number Ca_B; k_B = mu_out*l_rbc_m^2*shear_rate/Ca_B (the mapping that "
+                   "reproduces the paper's k_B = 2e-11..2e-9 N for Ca_B = 5..0.05; the Sec. II C formula "
+                   "with R_RBC/l0 does not). Exclusive with k_b_N"));
+  t.push_back(real("k_b_N", "N", &P::k_b_N, 0.0, 1.0, true,
+                   "bending spring constant k_B of Eqs. (2)/(5); exclusive with ca_b", true,
+                   "derived from ca_b"));
+  t.push_back(real("kl_over_kb", "1", &P::kl_over_kb, 0.0, 1e6, true,
+                   "stretch/bending constant ratio k_L/k_B (paper: 10)"));
+  t.push_back(real("alpha", "1", &P::alpha, 0.0, 100.0, false,
+                   "natural-state nonuniformity alpha of Eq. (5): reference angles alpha*theta0"));
+  t.push_back(KeyInfo{"natural_state", "-", KeyKind::text, &P::natural_state, 0, 0, false,
+                      {"shape", "uniform"}, {}, true,
+                      "\"shape\": theta0 from the shape file (times alpha); \"uniform\": theta0_uniform_rad "
+                      "for every bending spring"});
+  t.push_back(real("theta0_uniform_rad", "rad", &P::theta0_uniform_rad, -std::numbers::pi, std::numbers::pi,
+                   true, "reference angle of every bending spring when natural_state = \"uniform\" "
+                         "(0, or 2*pi/N for a circle); alpha is not applied"));
+  t.push_back(real("l_rbc_m", "m", &P::l_rbc_m, 0.0, 1.0, true,
+                   "characteristic RBC length l_RBC in Ca_B (paper: 10 um)"));
+  // Flow
+  t.push_back(real("wall_speed_m_s", "m/s", &P::wall_speed_m_s, 0.0, 100.0, false,
+                   "wall speed u0 (walls at +-u0, shear rate 2*u0/D); exclusive with reynolds"));
+  t.push_back(real("reynolds", "1", &P::reynolds, 0.0, 1e3, true,
+                   "Re = density*u0*D/mu_out, sets u0; exclusive with wall_speed_m_s", true,
+                   "derived from wall_speed_m_s"));
+  t.push_back(real("viscosity_ratio", "1", &P::viscosity_ratio, 0.0, 1e4, true,
+                   "mu' = mu_in/mu_out (paper: 5)"));
+  t.push_back(real("mu_out_Pa_s", "Pa s", &P::mu_out_Pa_s, 0.0, 1e3, true, "plasma viscosity mu_out"));
+  t.push_back(real("density_kg_m3", "kg/m^3", &P::density_kg_m3, 0.0, 1e5, true,
+                   "density rho of plasma and inner fluid"));
+  t.push_back(real("channel_height_m", "m", &P::channel_height_m, 0.0, 1.0, true, "wall gap D"));
+  t.push_back(real("channel_length_m", "m", &P::channel_length_m, 0.0, 1.0, true,
+                   "periodic channel length L"));
+  // Discretisation
+  t.push_back(real("d0_m", "m", &P::d0_m, 0.0, 1e-2, true, "particle spacing d0"));
+  t.push_back(integer("wall_layers", "1", &P::wall_layers, 3, 10,
+                      "particle layers per wall (>= r_e/d0 so wall neighbourhoods are complete)"));
+  t.push_back(real("re_viscosity_over_d0", "1", &P::re_viscosity_over_d0, 1.5, 4.5, false,
+                   "influence radius of the viscous Laplacian / d0"));
+  t.push_back(real("re_pressure_over_d0", "1", &P::re_pressure_over_d0, 1.5, 4.5, false,
+                   "influence radius of number density, gradient and pressure Laplacian / d0"));
+  t.push_back(real("safe_distance_over_d0", "1", &P::safe_distance_over_d0, 0.0, 1.0, false,
+                   "lattice fluid particles closer than this to a membrane particle are removed"));
+  t.push_back(real("courant", "1", &P::courant, 0.0, 2.0, true,
+                   "time step = courant*d0/max(u0, max speed)"));
+  // Coupled solve
+  t.push_back(KeyInfo{"area_constraint", "-", KeyKind::boolean, &P::area_constraint, 0, 0, false, {}, {}, true,
+                      "add the enclosed-area row to the velocity-pressure solve (its multiplier is the "
+                      "transmural pressure)"});
+  t.push_back(real("stabiliser_tau_over_dt", "1", &P::stabiliser_tau_over_dt, 0.0, 10.0, false,
+                   "pressure-Laplacian stabiliser tau/dt of the monolithic solve"));
+  t.push_back(real("density_source_gamma", "1", &P::density_source_gamma, 0.0, 1.0, false,
+                   "density-drift source gamma*(n-n0)/(n0*dt) of the continuity row"));
+  t.push_back(real("collision_distance_over_d0", "1", &P::collision_distance_over_d0, 0.0, 1.0, false,
+                   "pairs closer than this lose part of their approach velocity (0 = off)"));
+  t.push_back(real("collision_restitution", "1", &P::collision_restitution, 0.0, 1.0, false,
+                   "fraction of the approach velocity kept in a collision"));
+  t.push_back(real("shifting_beta", "1", &P::shifting_beta, 0.0, 1.0, false,
+                   "particle-shifting strength beta for fluid particles (0 = off)"));
+  t.push_back(real("shifting_cap_over_d0", "1", &P::shifting_cap_over_d0, 0.0, 0.5, false,
+                   "largest shift per step / d0"));
+  // Run control
+  t.push_back(real("end_gamma_t", "1", &P::end_gamma_t, 0.0, 1e7, true, "end of the run in shear strain gamma*t",
+                   false));
+  t.push_back(real("output_every_gamma_t", "1", &P::output_every_gamma_t, 0.0, 1e7, true,
+                   "interval of VTK output in gamma*t (angles.csv is written every step)", false));
+  t.push_back(real("checkpoint_every_gamma_t", "1", &P::checkpoint_every_gamma_t, 0.0, 1e7, true,
+                   "interval of checkpoints in gamma*t", false));
+  t.push_back(integer("max_steps", "1", &P::max_steps, 0, 1e12, "stop after this many steps (0 = no limit)",
+                      false));
+  t.push_back(real("progress_every_s", "s", &P::progress_every_s, 0.0, 1e6, true,
+                   "wall-clock interval of progress lines", false));
+  return t;
+}
+
+std::string format_default(const KeyInfo& k) {
+  if (!k.default_note.empty()) return k.default_note;
+  const CaseParameters p;
+  std::ostringstream os;
+  os << std::setprecision(6);
+  std::visit([&](auto m) {
+    using T = std::decay_t<decltype(p.*m)>;
+    if constexpr (std::is_same_v<T, std::string>) os << '"' << p.*m << '"';
+    else if constexpr (std::is_same_v<T, bool>) os << (p.*m ? "true" : "false");
+    else os << p.*m;
+  }, k.member);
+  return os.str();
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+} // namespace
+
+const std::vector<KeyInfo>& case_keys() {
+  static const std::vector<KeyInfo> table = make_table();
+  return table;
+}
+
+const KeyInfo* find_key(const std::string& name) {
+  for (const auto& k : case_keys())
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+std::string nearest_key(const std::string& name) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& k : case_keys()) {
+    const std::size_t d = edit_distance(name, k.name);
+    if (d < best_d) best_d = d, best = k.name;
+  }
+  return best;
+}
+
+std::string keys_help_text() {
+  std::ostringstream os;
+  os << "Case keys (TOML top-level keys, or --set key=value). SI units.\n\n";
+  for (const auto& k : case_keys()) {
+    os << "  " << k.name << "  [" << k.unit << "]  default: " << format_default(k);
+    if (k.kind == KeyKind::real || k.kind == KeyKind::integer)
+      os << "  range: " << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
+    if (k.kind == KeyKind::text) {
+      os << "  one of:";
+      for (const auto& c : k.choices) os << " \"" << c << '"';
+    }
+    if (k.kind == KeyKind::boolean) os << "  true|false";
+    os << "\n      " << k.description << "\n";
+  }
+  return os.str();
+}
+
+double shear_rate_1_s(const CaseParameters& p) { return 2.0 * p.wall_speed_m_s / p.channel_height_m; }
+
+double bending_constant_N(const CaseParameters& p) {
+  if (p.k_b_N > 0.0) return p.k_b_N;
+  return p.mu_out_Pa_s * p.l_rbc_m * p.l_rbc_m * shear_rate_1_s(p) / p.ca_b;
+}
+
+double capillary_number_from_k_b(const CaseParameters& p, double k_b_N) {
+  return p.mu_out_Pa_s * p.l_rbc_m * p.l_rbc_m * shear_rate_1_s(p) / k_b_N;
+}
+
+double printed_capillary_number(double mu_out_Pa_s, double l_rbc_m, double r_rbc_m, double shear_rate_1_s,
+                                double k_b_N, double l0_m) {
+  return mu_out_Pa_s * l_rbc_m * l_rbc_m * r_rbc_m * shear_rate_1_s / (k_b_N * l0_m);
+}
+
+double stretch_constant_N(const CaseParameters& p) { return p.kl_over_kb * bending_constant_N(p); }
+
+double mu_in_Pa_s(const CaseParameters& p) { return p.viscosity_ratio * p.mu_out_Pa_s; }
+
+} // namespace rbc::coupled

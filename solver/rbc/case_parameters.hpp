@@ -1,0 +1,110 @@
+#pragma once
+// Every input of a coupled run (rbc-run), declared once: the struct that carries the values and
+// the table that names each key with its unit, default, valid range and meaning. The case file,
+// `--set` overrides, `--help-keys` and the effective `case.toml` are all driven by that table.
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace rbc::coupled {
+
+/// The values of one case, SI units. Defaults are the paper's canonical case
+/// (Tsubota & Wada 2010, Sec. II C: Ca_B = 1, alpha = 1, D = L = 20 µm, d0 = 0.4 µm,
+/// u0 = 1e-2 m/s, rho = 1000 kg/m³, mu_out = 1 mPa s, mu' = 5).
+struct CaseParameters {
+  // Membrane (Secs. II A, II C, III C)
+  double ca_b = 1.0;               ///< bending capillary number (mapped to k_B, see bending_constant_N)
+  double k_b_N = 0.0;              ///< bending constant; 0 = derived from ca_b
+  double kl_over_kb = 10.0;        ///< k_L : k_B (the paper: 10 : 1)
+  double alpha = 1.0;              ///< natural-state nonuniformity, Eq. (5)
+  std::string natural_state = "shape"; ///< "shape" (α·θ0 from the file) or "uniform"
+  double theta0_uniform_rad = 0.0; ///< θ0 of every bending spring when natural_state = "uniform"
+  double l_rbc_m = 10e-6;          ///< characteristic RBC length in Ca_B
+  // Flow
+  double wall_speed_m_s = 1.0e-2;  ///< u0; walls at ±u0
+  double reynolds = 0.0;           ///< Re = rho u0 D / mu_out; 0 = derived from wall_speed_m_s
+  double viscosity_ratio = 5.0;    ///< mu' = mu_in / mu_out
+  double mu_out_Pa_s = 1.0e-3;
+  double density_kg_m3 = 1000.0;
+  double channel_height_m = 20e-6; ///< D, wall gap
+  double channel_length_m = 20e-6; ///< L, periodic length
+  // Discretisation
+  double d0_m = 0.4e-6;
+  long wall_layers = 4;
+  double re_viscosity_over_d0 = 3.1;
+  double re_pressure_over_d0 = 2.1;
+  double safe_distance_over_d0 = 0.6;
+  double courant = 1.0;
+  // Coupled solve (see coupled_step.hpp)
+  bool area_constraint = true;
+  double stabiliser_tau_over_dt = 0.004;
+  double density_source_gamma = 0.02;
+  double collision_distance_over_d0 = 0.8;
+  double collision_restitution = 0.2;
+  double shifting_beta = 0.1;
+  double shifting_cap_over_d0 = 0.05;
+  // Run control and output
+  double end_gamma_t = 200.0;
+  double output_every_gamma_t = 1.0;
+  double checkpoint_every_gamma_t = 10.0;
+  long max_steps = 0;              ///< 0 = no limit
+  double progress_every_s = 2.0;
+};
+
+/// What a key holds, for type checks and printing.
+enum class KeyKind { real, integer, text, boolean };
+
+/// One declared key of the case file.
+struct KeyInfo {
+  std::string name;
+  std::string unit;
+  KeyKind kind;
+  std::variant<double CaseParameters::*, long CaseParameters::*, std::string CaseParameters::*,
+               bool CaseParameters::*>
+      member;
+  double min = 0.0;        ///< valid range for real/integer keys
+  double max = 0.0;
+  bool min_open = false;   ///< true: min itself is invalid
+  std::vector<std::string> choices; ///< valid values of text keys
+  std::string default_note;         ///< replaces the printed default (e.g. "derived from ca_b")
+  bool affects_state = true;        ///< part of the case hash that guards restarts
+  std::string description;
+};
+
+/// The table of every key, in the order they are printed.
+const std::vector<KeyInfo>& case_keys();
+
+/// The declared key of that name, or nullptr.
+const KeyInfo* find_key(const std::string& name);
+
+/// The declared key closest to `name` (edit distance), for "did you mean" messages.
+std::string nearest_key(const std::string& name);
+
+/// The table as text for `rbc-run --help-keys`.
+std::string keys_help_text();
+
+// ---- Derived quantities ----
+
+/// Shear rate γ̇ = 2 u0 / D [1/s] (Sec. II C).
+double shear_rate_1_s(const CaseParameters& p);
+
+/// Bending constant k_B [N]: k_b_N if given, else k_B = mu_out l_RBC² γ̇ / Ca_B. This is the
+/// mapping that reproduces the paper's runs (k_B = 2e-11 N at Ca_B = 5 to 2e-9 N at Ca_B = 0.05,
+/// γ̇ = 1000 1/s); the printed Ca_B = mu_out l_RBC² R_RBC γ̇ / (k_B l0) of Sec. II C, with
+/// R_RBC/l0 = 2.5/0.4 = 6.25, does not give those values.
+double bending_constant_N(const CaseParameters& p);
+
+/// Ca_B implied by a bending constant, the inverse of the above.
+double capillary_number_from_k_b(const CaseParameters& p, double k_b_N);
+
+/// Ca_B as printed in Sec. II C: mu_out l_RBC² R_RBC γ̇ / (k_B l0).
+double printed_capillary_number(double mu_out_Pa_s, double l_rbc_m, double r_rbc_m,
+                                double shear_rate_1_s, double k_b_N, double l0_m);
+
+/// Stretch constant k_L = (k_L/k_B) k_B [N].
+double stretch_constant_N(const CaseParameters& p);
+
+/// Inner-fluid viscosity mu_in = mu' mu_out.
+double mu_in_Pa_s(const CaseParameters& p);
+
+} // namespace rbc::coupled

@@ -1,0 +1,136 @@
+// The case-key table: every kind of bad input gives an InputError that names the key and value;
+// defaults are the paper's canonical case; the effective case file reads back to the same case.
+#include "solver/common/error.hpp"
+#include "solver/rbc/case_parameters.hpp"
+#include "solver/rbc/case_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+using namespace rbc::coupled;
+
+namespace {
+/// The InputError message for this TOML text, or "" if it was accepted.
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    read_case_text(text, "test.toml", overrides);
+  } catch (const rbc::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+void expect_error(const std::string& text, const std::vector<std::string>& overrides,
+                  const std::vector<std::string>& fragments) {
+  const std::string msg = error_of(text, overrides);
+  ASSERT_FALSE(msg.empty()) << "accepted: " << text;
+  for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+}
+} // namespace
+
+TEST(CaseParameters, DefaultsAreThePapersCanonicalCase) {
+  const CaseParameters p = read_case_text("", "empty");
+  EXPECT_DOUBLE_EQ(p.ca_b, 1.0);
+  EXPECT_DOUBLE_EQ(p.alpha, 1.0);
+  EXPECT_EQ(p.natural_state, "shape");
+  EXPECT_DOUBLE_EQ(p.channel_height_m, 20e-6);
+  EXPECT_DOUBLE_EQ(p.channel_length_m, 20e-6);
+  EXPECT_DOUBLE_EQ(p.d0_m, 0.4e-6);
+  EXPECT_DOUBLE_EQ(p.viscosity_ratio, 5.0);
+  EXPECT_NEAR(shear_rate_1_s(p), 1000.0, 1e-9);
+  EXPECT_NEAR(p.density_kg_m3 * p.wall_speed_m_s * p.channel_height_m / p.mu_out_Pa_s, 0.2, 1e-12);
+  EXPECT_NEAR(bending_constant_N(p), 1e-10, 1e-22);
+  EXPECT_NEAR(stretch_constant_N(p), 1e-9, 1e-21);
+}
+
+TEST(CaseParameters, CapillaryNumberMappingReproducesThePapersSpringConstants) {
+  // Sec. II C: k_B = 2.0e-11 N at Ca_B = 5 ... 2.0e-9 N at Ca_B = 0.05, gamma_dot = 1000 1/s.
+  CaseParameters p;
+  p.ca_b = 5.0;
+  EXPECT_NEAR(bending_constant_N(p) / 2.0e-11, 1.0, 1e-12);
+  p.ca_b = 0.05;
+  EXPECT_NEAR(bending_constant_N(p) / 2.0e-9, 1.0, 1e-12);
+  EXPECT_NEAR(capillary_number_from_k_b(p, 2.0e-9), 0.05, 1e-14);
+  // The formula as printed (with R_RBC = 2.5 um, l0 = 0.4 um) is 6.25 times larger at these k_B.
+  const double printed = printed_capillary_number(1e-3, 10e-6, 2.5e-6, 1000.0, 2.0e-11, 0.4e-6);
+  EXPECT_NEAR(printed, 31.25, 1e-9);
+  EXPECT_GT(std::abs(printed - 5.0), 1.0);
+}
+
+TEST(CaseParameters, ReynoldsSetsWallSpeed) {
+  const CaseParameters p = read_case_text("reynolds = 0.4\n", "t");
+  EXPECT_NEAR(p.wall_speed_m_s, 2e-2, 1e-15);
+}
+
+TEST(CaseParameters, UnknownKeySuggestsNearest) {
+  expect_error("alpah = 1.0\n", {}, {"alpah", "alpha"});
+  expect_error("", {"viscosity_ratoi=3"}, {"viscosity_ratoi", "viscosity_ratio"});
+}
+
+TEST(CaseParameters, WrongTypeNamesKeyAndValue) {
+  expect_error("alpha = \"big\"\n", {}, {"alpha", "big", "expected a number"});
+  expect_error("natural_state = 3\n", {}, {"natural_state", "expected a string"});
+  expect_error("wall_layers = 4.5\n", {}, {"wall_layers", "integer"});
+  expect_error("area_constraint = 1\n", {}, {"area_constraint", "true or false"});
+  expect_error("", {"alpha=abc"}, {"alpha", "abc"});
+}
+
+TEST(CaseParameters, OutOfRangeNamesKeyAndValue) {
+  expect_error("d0_m = 0.0\n", {}, {"d0_m", "out of range"});
+  expect_error("d0_m = -4e-7\n", {}, {"d0_m", "-4e-07"});
+  expect_error("mu_out_Pa_s = 0\n", {}, {"mu_out_Pa_s", "out of range"});
+  expect_error("alpha = -0.5\n", {}, {"alpha", "-0.5"});
+  expect_error("ca_b = 0\n", {}, {"ca_b", "out of range"});
+  expect_error("end_gamma_t = 0\n", {}, {"end_gamma_t", "out of range"});
+  expect_error("natural_state = \"flat\"\n", {}, {"natural_state", "flat", "uniform"});
+  expect_error("", {"courant=5"}, {"courant", "5"});
+}
+
+TEST(CaseParameters, NonFiniteRefused) {
+  expect_error("alpha = nan\n", {}, {"alpha", "not finite"});
+  expect_error("", {"ca_b=inf"}, {"ca_b", "not finite"});
+  expect_error("", {"viscosity_ratio=-inf"}, {"viscosity_ratio", "not finite"});
+}
+
+TEST(CaseParameters, MalformedTomlGivesLine) {
+  expect_error("alpha = 1.0\nca_b = = 2\n", {}, {"test.toml", "malformed", "line 2"});
+}
+
+TEST(CaseParameters, ExclusivePairsRefused) {
+  expect_error("ca_b = 1\nk_b_N = 1e-10\n", {}, {"ca_b", "k_b_N", "exclusive"});
+  expect_error("", {"reynolds=0.2", "wall_speed_m_s=0.01"}, {"reynolds", "wall_speed_m_s"});
+}
+
+TEST(CaseParameters, OverrideWithoutEqualsRefused) { expect_error("", {"alpha"}, {"--set", "alpha"}); }
+
+TEST(CaseParameters, OverridesApplyAfterFile) {
+  const CaseParameters p = read_case_text("alpha = 2.0\n", "t", {"alpha=3.5", "natural_state=uniform"});
+  EXPECT_DOUBLE_EQ(p.alpha, 3.5);
+  EXPECT_EQ(p.natural_state, "uniform");
+}
+
+TEST(CaseParameters, EffectiveCaseReadsBackIdentically) {
+  const CaseParameters p = read_case_text("k_b_N = 2e-9\nalpha = 0.37\nnatural_state = \"uniform\"\n", "t");
+  const CaseParameters q = read_case_text(effective_case_text(p), "effective");
+  EXPECT_EQ(case_hash(p), case_hash(q));
+  EXPECT_DOUBLE_EQ(bending_constant_N(q), 2e-9);
+  EXPECT_EQ(effective_case_text(p), effective_case_text(q));
+}
+
+TEST(CaseParameters, HashSeesPhysicsNotRunControl) {
+  CaseParameters a, b;
+  b.end_gamma_t = 400.0;
+  EXPECT_EQ(case_hash(a), case_hash(b));
+  b.alpha = 1.5;
+  EXPECT_NE(case_hash(a), case_hash(b));
+}
+
+TEST(CaseParameters, EveryKeyIsDocumented) {
+  const std::string help = keys_help_text();
+  for (const auto& k : case_keys()) {
+    EXPECT_NE(help.find(k.name), std::string::npos);
+    EXPECT_FALSE(k.unit.empty()) << k.name;
+    EXPECT_FALSE(k.description.empty()) << k.name;
+  }
+}
