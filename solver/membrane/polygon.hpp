@@ -11,6 +11,9 @@ using Points = Eigen::Matrix2Xd; ///< membrane particle positions [m], one colum
 
 /// Signed enclosed area [m²] (shoelace; positive for counter-clockwise order).
 double signed_area(const Points& r);
+/// Gradient ∂s/∂r_i [m] of the signed area s, one column per particle:
+/// (∂s/∂x_i, ∂s/∂y_i) = ((y_{i+1} − y_{i−1})/2, (x_{i−1} − x_{i+1})/2).
+Points signed_area_gradient(const Points& r);
 /// Total length [m] of the closed polyline.
 double perimeter(const Points& r);
 /// Length [m] of each spring element I (particles I, I+1).

@@ -9,6 +9,8 @@
 
 #include <Eigen/Sparse>
 
+#include <vector>
+
 namespace rbc::membrane {
 
 /// Stretch/compression springs, Eq. (1): E_L = k_L/2 Σ_I ((l_I − l0_I)/l0_I)².
@@ -46,5 +48,15 @@ void add_psd_hessian(const StretchSprings& springs, const Points& r,
                      std::vector<Eigen::Triplet<double>>& triplets, int offset = 0, double scale = 1.0);
 void add_psd_hessian(const BendingSprings& springs, const Points& r,
                      std::vector<Eigen::Triplet<double>>& triplets, int offset = 0, double scale = 1.0);
+
+/// The exact (unprojected) Hessians, same layout as add_psd_hessian: for tests and for
+/// callers that do their own stabilisation.
+void add_hessian(const StretchSprings& springs, const Points& r, std::vector<Eigen::Triplet<double>>& triplets,
+                 int offset = 0, double scale = 1.0);
+void add_hessian(const BendingSprings& springs, const Points& r, std::vector<Eigen::Triplet<double>>& triplets,
+                 int offset = 0, double scale = 1.0);
+/// Exact dense Hessian (2N x 2N) of the area penalty: k_A/s0² ∇s∇sᵀ + k_A (s−s0)/s0² ∇²s.
+/// Only the first term is PSD; it couples every particle with every other one.
+Eigen::MatrixXd hessian(const AreaPenalty& penalty, const Points& r);
 
 } // namespace rbc::membrane
