@@ -29,8 +29,20 @@ struct Particles {
   std::vector<Phase> phase;
 
   [[nodiscard]] int size() const { return static_cast<int>(type.size()); }
-  /// Resizes every array to n particles (new entries zero / fluid / plasma).
+  /// Resizes every array to n particles (new entries zero / fluid / plasma); existing
+  /// entries are kept.
   void resize(int n);
 };
+
+/// Moves with the flow and is an unknown of the implicit viscous solve.
+[[nodiscard]] constexpr bool is_mobile(ParticleType t) {
+  return t == ParticleType::fluid || t == ParticleType::membrane;
+}
+/// Carries a pressure unknown of the Poisson equation (everything except dummy layers).
+[[nodiscard]] constexpr bool has_pressure(ParticleType t) { return t != ParticleType::dummy; }
+/// Wall or dummy particle: velocity prescribed by its wall.
+[[nodiscard]] constexpr bool is_boundary(ParticleType t) {
+  return t == ParticleType::wall || t == ParticleType::dummy;
+}
 
 } // namespace rbc::mps

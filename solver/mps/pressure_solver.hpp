@@ -1,0 +1,65 @@
+#pragma once
+// Semi-implicit pressure Poisson equation with the mixed source term of Tanaka & Masunaga
+// (J. Comput. Phys. 229:4279, 2010):
+//   <lap p>_i = (rho_i/dt) <div u*>_i - gamma (rho_i/dt^2) (n_i - n0)/n0
+// (the velocity-divergence term keeps the pressure smooth, the small density term keeps the
+// number density from drifting). The stock source -(rho/dt^2)(n* - n0)/n0 alone gives a noisy
+// pressure in closed low-Re domains (issue 4). n_i and <div u*> are taken on the current
+// configuration, the same one the predictor and the gradient use.
+//
+// Unknowns: fluid, membrane and wall particles (dummy layers carry no pressure). With no free
+// surface the Neumann-type operator has the constants as null space. It is handled by
+// (1) projecting the right-hand side onto zero mean (the solvability condition),
+// (2) adding a tiny relative compressibility epsilon * a_ii to the diagonal (default 1e-8:
+//     makes the matrix SPD for CG and CHOLMOD without changing any non-constant mode
+//     noticeably — a pressure mode of wavelength l is shifted by ~epsilon (l/d0)^2), and
+// (3) fixing the gauge: mean pressure over the unknowns = 0.
+// Correction: u = u* - (dt/rho) <grad p>, with the repulsive gradient (p_hat = local min).
+#include "solver/mps/kernel.hpp"
+#include "solver/mps/neighbour_search.hpp"
+#include "solver/mps/particles.hpp"
+#include "solver/mps/sparse_spd_solver.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace rbc::mps {
+
+struct PressureSolverSettings {
+  /// Weight gamma of the density-deviation term; Tanaka & Masunaga use 0.01-0.05.
+  double density_source_weight = 0.02;
+  /// Relative diagonal compressibility epsilon (see the header comment).
+  double relative_compressibility = 1.0e-8;
+  /// Jacobi CG warm-started from the previous pressure: relative residual 1e-6 leaves a
+  /// divergence error of ~1e-6 of the source; see BENCHMARKS.md for the measured choice.
+  SpdSolverSettings solver{SpdSolverMethod::jacobi_cg, 1.0e-6, 20000};
+};
+
+class PressureSolver {
+public:
+  PressureSolver(const KernelConstants& pressure_kernel, PressureSolverSettings settings = {});
+
+  /// Assembles and solves the PPE; writes particles.pressure_Pa (warm start from its old value).
+  void solve(Particles& particles, const Eigen::Matrix2Xd& u_star, const std::vector<NeighbourPair>& pairs, double dt_s);
+
+  /// u = u* - dt/rho <grad p> on mobile particles; boundary particles keep u*.
+  [[nodiscard]] Eigen::Matrix2Xd corrected_velocity(const Particles& particles, const Eigen::Matrix2Xd& u_star,
+                                                    const std::vector<NeighbourPair>& pairs, double dt_s) const;
+
+  [[nodiscard]] const SpdSolveReport& last_report() const { return report_; }
+  [[nodiscard]] double last_assembly_s() const { return assembly_s_; }
+  [[nodiscard]] const KernelConstants& kernel() const { return kernel_; }
+  [[nodiscard]] const SparseMatrixRM& matrix() const { return matrix_; }
+
+private:
+  KernelConstants kernel_;
+  PressureSolverSettings settings_;
+  SymmetricPairAssembler assembler_;
+  SparseMatrixRM matrix_;
+  SparseSpdSolver solver_;
+  SpdSolveReport report_;
+  double assembly_s_ = 0.0;
+};
+
+} // namespace rbc::mps

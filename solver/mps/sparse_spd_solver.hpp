@@ -1,0 +1,78 @@
+#pragma once
+// Solves the symmetric positive-definite systems of the MPS step (implicit viscosity, pressure
+// Poisson equation) with one of three library solvers, chosen by measurement (see
+// solver/mps/BENCHMARKS.md): Eigen's conjugate gradients with a Jacobi or an incomplete-
+// Cholesky preconditioner, warm-started from the caller's guess, or a CHOLMOD supernodal
+// Cholesky factorisation (SuiteSparse, through Eigen) as the direct reference.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <memory>
+#include <string>
+
+namespace rbc::mps {
+
+enum class SpdSolverMethod { jacobi_cg, incomplete_cholesky_cg, cholmod };
+
+[[nodiscard]] std::string to_string(SpdSolverMethod m);
+
+struct SpdSolverSettings {
+  SpdSolverMethod method = SpdSolverMethod::jacobi_cg;
+  /// Stop when ||b - A x|| <= relative_tolerance ||b|| (Eigen's CG criterion).
+  double relative_tolerance = 1.0e-6;
+  int max_iterations = 5000;
+};
+
+struct SpdSolveReport {
+  int iterations = 0;          ///< CG iterations (0 for CHOLMOD)
+  double relative_residual = 0.0;
+  double setup_s = 0.0;        ///< preconditioner / factorisation
+  double solve_s = 0.0;
+};
+
+/// Row-major CSR storage; the systems are symmetric, so it is also their CSC form.
+using SparseMatrixRM = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+class SparseSpdSolver {
+public:
+  explicit SparseSpdSolver(SpdSolverSettings settings = {});
+  ~SparseSpdSolver();
+  SparseSpdSolver(SparseSpdSolver&&) noexcept;
+  SparseSpdSolver& operator=(SparseSpdSolver&&) noexcept;
+
+  /// Sets up the preconditioner or factorisation for A (kept until the next call).
+  /// Throws NumericalError if a factorisation fails (A not positive definite).
+  void set_matrix(const SparseMatrixRM& a);
+  /// x holds the initial guess on entry (CG warm start) and the solution on exit. Throws
+  /// NumericalError if CG does not reach the tolerance within max_iterations.
+  SpdSolveReport solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+
+  [[nodiscard]] const SpdSolverSettings& settings() const { return settings_; }
+  [[nodiscard]] double last_setup_s() const { return setup_s_; }
+
+private:
+  struct Impl;
+  SpdSolverSettings settings_;
+  std::unique_ptr<Impl> impl_;
+  double setup_s_ = 0.0;
+};
+
+/// Builds a symmetric CSR matrix from a diagonal and a list of off-diagonal pair entries
+/// (each pair once, stored at (i, j) and (j, i)), columns sorted within each row. Much cheaper
+/// than setFromTriplets for the ~15 pairs per particle of an MPS stencil.
+class SymmetricPairAssembler {
+public:
+  void reset(int n_unknowns);
+  void add_diagonal(int i, double v) { diagonal_[static_cast<std::size_t>(i)] += v; }
+  void add_pair(int i, int j, double off_diagonal) { pairs_.push_back({i, j, off_diagonal}); }
+  [[nodiscard]] double diagonal(int i) const { return diagonal_[static_cast<std::size_t>(i)]; }
+  /// Writes the matrix into `a` (reusing its storage).
+  void build(SparseMatrixRM& a) const;
+
+private:
+  struct Entry { int i; int j; double v; };
+  std::vector<double> diagonal_;
+  std::vector<Entry> pairs_;
+};
+
+} // namespace rbc::mps

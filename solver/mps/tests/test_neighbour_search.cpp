@@ -1,0 +1,57 @@
+// Cell-list search against brute force, with particles across the periodic seam.
+#include "solver/mps/neighbour_search.hpp"
+
+#include "solver/common/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <utility>
+
+using namespace rbc::mps;
+
+namespace {
+std::set<std::pair<int, int>> brute_force(const Eigen::Matrix2Xd& x, double cutoff, double length) {
+  std::set<std::pair<int, int>> out;
+  for (int i = 0; i < x.cols(); ++i)
+    for (int j = i + 1; j < x.cols(); ++j) {
+      Eigen::Vector2d d = x.col(j) - x.col(i);
+      d.x() -= length * std::round(d.x() / length);
+      if (d.norm() < cutoff) out.emplace(i, j);
+    }
+  return out;
+}
+} // namespace
+
+TEST(NeighbourSearch, MatchesBruteForceWithPeriodicWrap) {
+  std::mt19937 rng(42);
+  for (double length : {10.0, 13.7, 31.0}) {
+    const double cutoff = 3.1;
+    std::uniform_real_distribution<double> ux(-0.5 * length, 1.5 * length);  // unwrapped x too
+    std::uniform_real_distribution<double> uy(-4.0, 12.0);
+    Eigen::Matrix2Xd x(2, 700);
+    for (int k = 0; k < x.cols(); ++k) x.col(k) = Eigen::Vector2d(ux(rng), uy(rng));
+    NeighbourSearch s(cutoff, length);
+    s.rebuild(x);
+    const auto expected = brute_force(x, cutoff, length);
+    std::set<std::pair<int, int>> found;
+    int wrapped = 0;
+    for (const auto& p : s.pairs()) {
+      ASSERT_LT(p.i, p.j);
+      EXPECT_TRUE(found.emplace(p.i, p.j).second) << "pair listed twice";
+      const Eigen::Vector2d d = s.minimum_image(x.col(p.j) - x.col(p.i));
+      EXPECT_NEAR((p.r_ij_m - d).norm(), 0.0, 1e-12);
+      EXPECT_NEAR(p.distance_m, d.norm(), 1e-12);
+      if (std::abs(x(0, p.j) - x(0, p.i)) > cutoff) ++wrapped;
+    }
+    EXPECT_EQ(found, expected) << "length " << length;
+    EXPECT_GT(wrapped, 0) << "test must include pairs across the seam";
+    std::printf("L=%.1f: %zu pairs (%d across the periodic seam) match brute force\n", length, found.size(), wrapped);
+  }
+}
+
+TEST(NeighbourSearch, RejectsTooShortPeriod) {
+  EXPECT_THROW(NeighbourSearch(1.0, 2.5), rbc::InputError);
+  EXPECT_THROW(NeighbourSearch(0.0, 10.0), rbc::InputError);
+}

@@ -1,0 +1,166 @@
+// The sparse building blocks: CSR assembly, the three SPD solvers, the implicit viscous
+// predictor's wall treatment and the pressure solver's null-space handling.
+#include "solver/mps/channel_lattice.hpp"
+#include "solver/mps/implicit_viscous_predictor.hpp"
+#include "solver/mps/neighbour_search.hpp"
+#include "solver/mps/operators.hpp"
+#include "solver/mps/pressure_solver.hpp"
+#include "solver/mps/sparse_spd_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace rbc::mps;
+
+namespace {
+constexpr double d0 = 0.4e-6;
+ChannelSpec small_channel() {
+  ChannelSpec s;
+  s.d0_m = d0;
+  s.cells_x = 12;
+  s.fluid_layers = 20;
+  s.bottom_wall_velocity_m_s = Eigen::Vector2d(1e-2, 0);
+  s.top_wall_velocity_m_s = Eigen::Vector2d(-1e-2, 0);
+  return s;
+}
+} // namespace
+
+TEST(SymmetricPairAssembler, MatchesTriplets) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  const int n = 40;
+  SymmetricPairAssembler as;
+  as.reset(n);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    const double d = 10.0 + u(rng);
+    as.add_diagonal(i, d);
+    t.emplace_back(i, i, d);
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; j += 7) {
+      const double v = -u(rng);
+      as.add_pair(j, i, v);  // either order
+      t.emplace_back(i, j, v);
+      t.emplace_back(j, i, v);
+    }
+  SparseMatrixRM a, b(n, n);
+  as.build(a);
+  b.setFromTriplets(t.begin(), t.end());
+  EXPECT_NEAR((Eigen::MatrixXd(a) - Eigen::MatrixXd(b)).norm(), 0.0, 1e-14);
+  for (int r = 0; r < n; ++r)
+    for (int k = a.outerIndexPtr()[r] + 1; k < a.outerIndexPtr()[r + 1]; ++k)
+      EXPECT_LT(a.innerIndexPtr()[k - 1], a.innerIndexPtr()[k]);
+}
+
+TEST(SparseSpdSolver, AllMethodsAgreeOnViscousMatrix) {
+  const ChannelSpec spec = small_channel();
+  Particles p = ChannelLattice(spec).build();
+  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), ChannelLattice(spec).walls(), d0);
+  pred.assemble(p, s.pairs(), 4e-5);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd b(pred.unknown_count());
+  for (int i = 0; i < b.size(); ++i) b[i] = g(rng);
+  Eigen::VectorXd reference;
+  for (auto m : {SpdSolverMethod::cholmod, SpdSolverMethod::jacobi_cg, SpdSolverMethod::incomplete_cholesky_cg}) {
+    SparseSpdSolver solver({m, 1e-10, 5000});
+    solver.set_matrix(pred.matrix());
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
+    const auto r = solver.solve(b, x);
+    EXPECT_LT((b - pred.matrix() * x).norm() / b.norm(), 1e-9) << to_string(m);
+    if (reference.size() == 0) reference = x;
+    else EXPECT_LT((x - reference).norm() / reference.norm(), 1e-8) << to_string(m);
+    std::printf("%s: %d iterations, residual %.2e\n", to_string(m).c_str(), r.iterations, r.relative_residual);
+  }
+}
+
+TEST(ImplicitViscousPredictor, LinearCouetteProfileIsSteadyToSolverTolerance) {
+  // u = U_b + (U_t - U_b) y/H through both wall velocities: the Morris extrapolation makes
+  // the discrete viscous term vanish, so u* = u.
+  const ChannelSpec spec = small_channel();
+  const ChannelLattice lattice(spec);
+  Particles p = lattice.build();
+  const double H = lattice.gap_m();
+  for (int k = 0; k < p.size(); ++k)
+    if (is_mobile(p.type[static_cast<std::size_t>(k)]))
+      p.velocity_m_s(0, k) = 1e-2 - 2e-2 * p.position_m(1, k) / H;
+  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), lattice.walls(), d0,
+                                {{SpdSolverMethod::cholmod, 1e-10, 100}, 0.1});
+  pred.assemble(p, s.pairs(), 4e-5);
+  const Eigen::Matrix2Xd u = pred.solve(p, Eigen::Matrix2Xd::Zero(2, p.size()));
+  const double err = (u - p.velocity_m_s).cwiseAbs().maxCoeff() / 1e-2;
+  std::printf("linear Couette profile after one implicit step: max change %.3e of u0\n", err);
+  EXPECT_LT(err, 1e-10);
+}
+
+TEST(ImplicitViscousPredictor, CoupledBlockPathMatchesComponentPath) {
+  const ChannelSpec spec = small_channel();
+  const ChannelLattice lattice(spec);
+  Particles p = lattice.build();
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 1e-3);
+  for (int k = 0; k < p.size(); ++k)
+    if (is_mobile(p.type[static_cast<std::size_t>(k)])) p.velocity_m_s.col(k) = Eigen::Vector2d(g(rng), g(rng));
+  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  ViscousPredictorSettings vs{{SpdSolverMethod::cholmod, 1e-10, 100}, 0.1};
+  ImplicitViscousPredictor a(KernelConstants::from_square_lattice(d0, 3.1), lattice.walls(), d0, vs);
+  ImplicitViscousPredictor b(KernelConstants::from_square_lattice(d0, 3.1), lattice.walls(), d0, vs);
+  a.assemble(p, s.pairs(), 4e-5);
+  b.assemble(p, s.pairs(), 4e-5);
+  const Eigen::Matrix2Xd f = Eigen::Matrix2Xd::Constant(2, p.size(), 3.0e4);
+  const Eigen::Matrix2Xd ua = a.solve(p, f);
+  b.add_coupled_block({{0, 0, 0.0}});  // a zero block switches to the 2n path
+  const Eigen::Matrix2Xd ub = b.solve(p, f);
+  EXPECT_TRUE(b.last_report().coupled);
+  EXPECT_LT((ua - ub).norm() / ua.norm(), 1e-9);
+}
+
+TEST(PressureSolver, NullSpaceHandledAndDivergenceRemoved) {
+  const ChannelSpec spec = small_channel();
+  const ChannelLattice lattice(spec);
+  Particles p = lattice.build();
+  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  const auto k = KernelConstants::from_square_lattice(d0, 2.1);
+  p.number_density = number_density(p.size(), s.pairs(), k);
+  // A divergent perturbation of the fluid velocity.
+  Eigen::Matrix2Xd u_star = p.velocity_m_s;
+  const double H = lattice.gap_m(), L = lattice.periodic_length_m();
+  for (int i = 0; i < p.size(); ++i)
+    if (is_mobile(p.type[static_cast<std::size_t>(i)])) {
+      const double x = p.position_m(0, i), y = p.position_m(1, i);
+      u_star(0, i) = 1e-3 * std::sin(2 * M_PI * x / L) * std::sin(M_PI * y / H);
+    }
+  PressureSolverSettings ps;
+  ps.solver = {SpdSolverMethod::cholmod, 1e-10, 100};
+  PressureSolver solver(k, ps);
+  const double dt = 4e-5;
+  solver.solve(p, u_star, s.pairs(), dt);
+  double mean = 0.0;
+  int m = 0;
+  for (int i = 0; i < p.size(); ++i)
+    if (has_pressure(p.type[static_cast<std::size_t>(i)])) {
+      mean += p.pressure_Pa[i];
+      ++m;
+    }
+  EXPECT_NEAR(mean / m, 0.0, 1e-12 * p.pressure_Pa.cwiseAbs().maxCoeff());
+  EXPECT_TRUE(p.pressure_Pa.allFinite());
+  const Eigen::Matrix2Xd u = solver.corrected_velocity(p, u_star, s.pairs(), dt);
+  const auto div0 = divergence(u_star, s.pairs(), k);
+  const auto div1 = divergence(u, s.pairs(), k);
+  double before = 0.0, after = 0.0;
+  for (int i = 0; i < p.size(); ++i)
+    if (is_mobile(p.type[static_cast<std::size_t>(i)])) {
+      before += div0[i] * div0[i];
+      after += div1[i] * div1[i];
+    }
+  std::printf("PPE projection: |div u| reduced by a factor %.1f\n", std::sqrt(before / after));
+  EXPECT_LT(after, 0.2 * before);  // the MPS projection is approximate (different Laplacian and gradient)
+}
