@@ -1,1 +1,42 @@
-# Filled in by its issue.
+# Stage 3 — analysis of run directories and shape files (rbc-analyze, issue 6):
+# motion metrics and classification (Sec. II C, Figs. 2–4), the elastic resistance force of
+# Sec. III D (Eqs. 6–7, Figs. 5–6) and the Ca_B <-> k_B mappings (Sec. II C, Appendix B).
+add_library(rbc_analysis
+  angle_series.cpp
+  angle_unwrapping.cpp
+  motion_metrics.cpp
+  run_directory.cpp
+  capillary_number.cpp
+  periodic_interpolation.cpp
+  elastic_resistance.cpp
+  transition_lines.cpp
+  python_plot.cpp
+  shape_commands.cpp)
+target_include_directories(rbc_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rbc_analysis
+  PUBLIC rbc_common rbc_membrane nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE GSL::gsl rbc_build_flags)
+# The plotting scripts and the Python that has matplotlib/vtk (Debian's /usr/bin/python3).
+target_compile_definitions(rbc_analysis PRIVATE
+  RBC_ANALYSIS_PLOT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots"
+  RBC_ANALYSIS_PYTHON="${RBC_PYTHON}")
+
+add_executable(rbc-analyze main.cpp)
+target_link_libraries(rbc-analyze PRIVATE rbc_analysis CLI11::CLI11 rbc_build_flags)
+
+rbc_add_gtest(test_analysis LABEL unit TIMEOUT 60
+  SOURCES tests/test_angle_series.cpp tests/test_motion_classification.cpp
+          tests/test_capillary_number.cpp tests/test_elastic_resistance.cpp
+  LIBRARIES rbc_analysis)
+
+# Verification of Sec. III D: F*_Max at the paper's simulated transitions on the relaxed shape
+# that the rbc_shape fixture (shape_prep / verification/shape) writes.
+add_executable(test_analysis_verification tests/test_elastic_force_transitions.cpp)
+target_link_libraries(test_analysis_verification PRIVATE rbc_analysis GTest::gtest rbc_build_flags)
+target_compile_definitions(test_analysis_verification PRIVATE
+  RBC_DATA_REF_DIR="${PROJECT_SOURCE_DIR}/data_ref")
+add_test(NAME analysis.elastic_force_at_paper_transitions
+  COMMAND test_analysis_verification ${PROJECT_BINARY_DIR}/fixtures/shape/shape.csv)
+set_tests_properties(analysis.elastic_force_at_paper_transitions PROPERTIES
+  LABELS verification TIMEOUT 60 FIXTURES_REQUIRED rbc_shape WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+target_compile_definitions(test_analysis PRIVATE RBC_DATA_REF_DIR="${PROJECT_SOURCE_DIR}/data_ref")
