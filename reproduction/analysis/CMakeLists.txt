@@ -35,8 +35,8 @@ add_executable(test_analysis_verification tests/test_elastic_force_transitions.c
 target_link_libraries(test_analysis_verification PRIVATE rbc_analysis GTest::gtest rbc_build_flags)
 target_compile_definitions(test_analysis_verification PRIVATE
   RBC_DATA_REF_DIR="${PROJECT_SOURCE_DIR}/data_ref")
-add_test(NAME analysis.elastic_force_at_paper_transitions
-  COMMAND test_analysis_verification ${PROJECT_BINARY_DIR}/fixtures/shape/shape.csv)
-set_tests_properties(analysis.elastic_force_at_paper_transitions PROPERTIES
-  LABELS verification TIMEOUT 60 FIXTURES_REQUIRED rbc_shape WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+gtest_discover_tests(test_analysis_verification DISCOVERY_MODE PRE_TEST
+  EXTRA_ARGS ${PROJECT_BINARY_DIR}/fixtures/shape/shape.csv
+  PROPERTIES LABELS verification TIMEOUT 60 FIXTURES_REQUIRED rbc_shape
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(test_analysis PRIVATE RBC_DATA_REF_DIR="${PROJECT_SOURCE_DIR}/data_ref")

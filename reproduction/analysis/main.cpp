@@ -82,7 +82,7 @@ int run(int argc, char** argv) {
               << outcome.json["L_star_at_max"].get<double>() << " (Ca_B = " << ef.ca_b << ", alpha = " << ef.alpha
               << ", mapping " << ef_mapping << ", k_B = " << outcome.json["k_B_N"].get<double>() << " N)\n"
               << "wrote " << (ef.out_dir / "elastic_force.csv").string() << ", elastic_force.json\n";
-    report_plots(outcome.plots);
+    if (!no_plots) report_plots(outcome.plots);
     return 0;
   }
   if (*lines) {
@@ -92,7 +92,7 @@ int run(int argc, char** argv) {
     tl.plots = !no_plots;
     const CommandOutcome outcome = run_transition_lines(tl);
     std::cout << "wrote " << (tl.out_dir / "transition_lines.csv").string() << ", transition_lines.json\n";
-    report_plots(outcome.plots);
+    if (!no_plots) report_plots(outcome.plots);
     return 0;
   }
   rbc::require(!run_dir.empty(), "RUN_DIR: give a run directory, or a subcommand (see --help)");
@@ -106,7 +106,7 @@ int run(int argc, char** argv) {
     std::cout << "gammaT_LA = " << result.summary.gammaT_LA->mean << " +- " << result.summary.gammaT_LA->spread
               << " over " << result.summary.cycles_LA << " cycles\n";
   std::cout << "wrote " << (std::filesystem::path(run_dir) / "summary.json").string() << "\n";
-  report_plots(result.plots);
+  if (!no_plots) report_plots(result.plots);
   return 0;
 }
 
