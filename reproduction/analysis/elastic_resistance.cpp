@@ -73,4 +73,12 @@ ResistanceCurve resistance_curve(const ElasticResistance& model, double fluid_fo
   return c;
 }
 
+double max_resistance_force(const ElasticResistance& model, int samples) {
+  require(samples >= 8, "--samples must be at least 8, got ", samples);
+  double best = -INFINITY;
+  for (int k = 0; k < samples; ++k)
+    best = std::max(best, model.resistance_force(static_cast<double>(k) / samples * model.perimeter_m()));
+  return best;
+}
+
 } // namespace rbc::analysis

@@ -54,4 +54,7 @@ struct ResistanceCurve {
 
 ResistanceCurve resistance_curve(const ElasticResistance& model, double fluid_force_N_per_m, int samples);
 
+/// max over the same samples of F_Mem [N/m] only (no energies, no storage): for level searches.
+double max_resistance_force(const ElasticResistance& model, int samples);
+
 } // namespace rbc::analysis

@@ -107,7 +107,7 @@ CommandOutcome run_elastic_force(const ElasticForceRequest& q) {
                         format_csv({"L_star", "L_m", "E_B_N", "F_Mem_N_per_m", "F_star"},
                                    {&curve.L_star, &curve.L_m, &curve.E_B_N, &curve.F_Mem_N_per_m, &curve.F_star}));
   write_text_atomically(q.out_dir / "elastic_force.json", outcome.json.dump(2) + "\n");
-  record_plots(outcome, q.plots, "plot_elastic_force.py", {q.out_dir.string()});
+  record_plots(outcome, q.plots, "plot_elastic_force.py", {(q.out_dir / "elastic_force.png").string(), q.out_dir.string()});
   write_text_atomically(q.out_dir / "elastic_force.json", outcome.json.dump(2) + "\n");
   return outcome;
 }

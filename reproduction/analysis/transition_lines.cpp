@@ -13,7 +13,7 @@ namespace {
 double unit_max_force(const membrane::Points& shape, const Eigen::VectorXd& theta0, double alpha,
                       const TransitionLineSettings& s) {
   const ElasticResistance model(shape, theta0, alpha, 1.0, s.interpolation);
-  return resistance_curve(model, 1.0, s.samples).F_star_max;
+  return max_resistance_force(model, s.samples);
 }
 } // namespace
 
@@ -49,7 +49,7 @@ TransitionLines transition_lines(const membrane::Points& shape, const Eigen::Vec
       for (std::size_t g = 1; g < grid.size(); ++g) {
         if (h[g - 1] < target && h[g] >= target) {
           double lo = grid[g - 1], hi = grid[g];
-          for (int it = 0; it < 40 && hi - lo > 1e-6 * s.alpha_scan_step; ++it) {
+          for (int it = 0; it < 40 && hi - lo > 1e-4 * s.alpha_scan_step; ++it) {
             const double mid = 0.5 * (lo + hi);
             (unit_max_force(shape, theta0_rad, mid, s) >= target ? hi : lo) = mid;
           }
