@@ -1,0 +1,38 @@
+#pragma once
+// Damped particle dynamics of Appendix A, Eq. (A1): m_S r̈_i + μ_S ṙ_i = F_i with the force of
+// Eq. (A2), integrated by finite differences until the forces vanish.
+#include "shape_prep/appendix_a_model.hpp"
+#include "shape_prep/relaxation_result.hpp"
+
+namespace rbc::shape_prep {
+
+/// Constants of Eq. (A1). m_S and μ_S set the path of the shape change, not the final shape
+/// (Appendix A), so they are chosen for a fast, stable approach to the minimum.
+struct DampedDynamicsSettings {
+  double m_S_kg = 0.0;     ///< representative particle mass (per unit thickness h = 1 m)
+  double mu_S_kg_s = 0.0;  ///< representative viscosity (drag coefficient)
+  double dt_s = 0.0;       ///< time step
+
+  /// m_S = ρ l0² h with ρ = 1.0e3 kg/m³ and h = 1 m, the mass a membrane particle carries in
+  /// the coupled model (Eq. 4 with d0 = l0). Δt = 0.5 / ω_max, ω_max² = λ_max/m_S with λ_max
+  /// the model's stiffness bound: half the explicit stability limit of the stiffest mode.
+  /// μ_S = 2 √(m_S λ_soft) critically damps a soft mode of stiffness λ_soft = λ_max / 400
+  /// (400 ≈ the stiffness ratio of the stiffest to the bending-dominated cell-scale modes for
+  /// N = 48); stiffer modes are then underdamped but decay at rate μ_S/(2 m_S), softer ones overdamped.
+  static DampedDynamicsSettings for_model(const AppendixAModel& model);
+};
+
+class DampedDynamicsRelaxation {
+public:
+  DampedDynamicsRelaxation(const AppendixAModel& model, DampedDynamicsSettings settings);
+  /// Integrates from rest at `start` until the residual is below the model's tolerance or
+  /// max_steps are taken.
+  RelaxationResult run(const membrane::Points& start) const;
+  const DampedDynamicsSettings& settings() const { return settings_; }
+
+private:
+  const AppendixAModel& model_;
+  DampedDynamicsSettings settings_;
+};
+
+} // namespace rbc::shape_prep
