@@ -73,8 +73,14 @@ std::vector<KeyInfo> make_table() {
   t.push_back(real("safe_distance_over_d0", "1", &P::safe_distance_over_d0, 0.0, 1.0, false,
                    "lattice fluid particles closer than this to a membrane particle are removed"));
   t.push_back(real("courant", "1", &P::courant, 0.0, 2.0, true,
-                   "time step = courant*d0/max(u0, max speed)"));
+                   "time step = courant*d0/max(u0, max speed), at most dt_max_s"));
+  t.push_back(real("dt_max_s", "s", &P::dt_max_s, 0.0, 1.0, true,
+                   "largest time step (the Courant-1 step of the canonical case is 4e-5 s; bounds the "
+                   "step when the walls are at rest)"));
   // Coupled solve
+  t.push_back(integer("refactor_every_steps", "1", &P::refactor_every_steps, 1, 1000,
+                      "steps between sparse LDL^T factorisations of the coupled system; in between GMRES "
+                      "uses the last factor as preconditioner (and refactors if it does not converge)"));
   t.push_back(KeyInfo{"area_constraint", "-", KeyKind::boolean, &P::area_constraint, 0, 0, false, {}, {}, true,
                       "add the enclosed-area row to the velocity-pressure solve (its multiplier is the "
                       "transmural pressure)"});

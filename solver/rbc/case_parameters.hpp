@@ -35,6 +35,8 @@ struct CaseParameters {
   double re_pressure_over_d0 = 2.1;
   double safe_distance_over_d0 = 0.6;
   double courant = 1.0;
+  double dt_max_s = 4.0e-5;
+  long refactor_every_steps = 10;        ///< upper bound of the time step (walls at rest)
   // Coupled solve (see coupled_step.hpp)
   bool area_constraint = true;
   double stabiliser_tau_over_dt = 0.004;

@@ -1,0 +1,145 @@
+#include "solver/rbc/cell_placement.hpp"
+
+#include "solver/common/error.hpp"
+#include "solver/membrane/polygon.hpp"
+#include "solver/rbc/cell_measurement.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace rbc::coupled {
+
+using mps::ParticleType;
+using mps::Phase;
+
+Eigen::Matrix2Xd CoupledState::membrane_positions(double period_m) const {
+  Eigen::Matrix2Xd r(2, static_cast<Eigen::Index>(membrane.size()));
+  for (std::size_t k = 0; k < membrane.size(); ++k) r.col(static_cast<Eigen::Index>(k)) = particles.position_m.col(membrane[k]);
+  return unwrap_periodic(r, period_m);
+}
+
+std::string PlacementReport::text() const {
+  std::ostringstream os;
+  os << "placement: " << plasma << " plasma, " << inner << " inner fluid, " << membrane << " membrane, " << wall
+     << " wall, " << dummy << " dummy particles; " << removed
+     << " lattice particles removed near the membrane; closest fluid particle to the membrane "
+     << closest_fluid_to_membrane_m << " m";
+  return os.str();
+}
+
+namespace {
+int whole_multiple(double length, double d0, const char* key) {
+  const double n = length / d0;
+  const long rounded = std::lround(n);
+  require(std::abs(n - static_cast<double>(rounded)) < 1e-6 && rounded >= 8, "case key '", key, "' = ", length,
+          " must be a whole multiple (>= 8) of d0_m = ", d0, " (got ", n, " spacings)");
+  return static_cast<int>(rounded);
+}
+} // namespace
+
+Channel make_channel(const CaseParameters& p) {
+  Channel c;
+  c.d0_m = p.d0_m;
+  c.length_m = whole_multiple(p.channel_length_m, p.d0_m, "channel_length_m") * p.d0_m;
+  c.height_m = whole_multiple(p.channel_height_m, p.d0_m, "channel_height_m") * p.d0_m;
+  c.bottom_wall_speed_m_s = p.wall_speed_m_s;
+  c.top_wall_speed_m_s = -p.wall_speed_m_s;
+  return c;
+}
+
+MembraneModel make_membrane_model(const CaseParameters& p, const membrane::ShapeFile& shape) {
+  MembraneModel m;
+  m.stretch.k_L_N = stretch_constant_N(p);
+  m.stretch.l0_m = membrane::element_lengths(shape.r_m);
+  m.bending.k_B_N = bending_constant_N(p);
+  if (p.natural_state == "shape")
+    m.bending.reference_angle_rad = p.alpha * shape.theta0_rad; // Eq. (5)
+  else
+    m.bending.reference_angle_rad = Eigen::VectorXd::Constant(shape.theta0_rad.size(), p.theta0_uniform_rad);
+  return m;
+}
+
+CoupledState place_cell(const CaseParameters& p, const Channel& channel, const membrane::ShapeFile& shape,
+                        PlacementReport& report) {
+  const double d0 = channel.d0_m;
+  const int nx = static_cast<int>(std::lround(channel.length_m / d0));
+  const int ny = static_cast<int>(std::lround(channel.height_m / d0));
+  // Centre of gravity of the cell at the centre of the channel.
+  const Eigen::Vector2d centre(channel.length_m / 2, channel.height_m / 2);
+  Eigen::Matrix2Xd cell = shape.r_m;
+  cell.colwise() += centre - membrane::centroid(shape.r_m);
+  const double clearance = d0; // one spacing from each wall plane, and across the seam
+  require(cell.row(1).minCoeff() >= clearance && cell.row(1).maxCoeff() <= channel.height_m - clearance,
+          "the cell (height ", cell.row(1).maxCoeff() - cell.row(1).minCoeff(),
+          " m) does not fit between the walls: channel_height_m = ", channel.height_m);
+  require(cell.row(0).maxCoeff() - cell.row(0).minCoeff() <= channel.length_m - 2 * clearance,
+          "the cell (length ", cell.row(0).maxCoeff() - cell.row(0).minCoeff(),
+          " m) does not fit in the periodic length: channel_length_m = ", channel.length_m);
+
+  const double safe = p.safe_distance_over_d0 * d0;
+  const double mu_out = p.mu_out_Pa_s, mu_in = mu_in_Pa_s(p);
+  std::vector<Eigen::Vector2d> pos;
+  std::vector<ParticleType> type;
+  std::vector<Phase> phase;
+  std::vector<double> mu;
+  report = PlacementReport{};
+  report.closest_fluid_to_membrane_m = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector2d x((i + 0.5) * d0, (j + 0.5) * d0);
+      const double dist = (cell.colwise() - x).colwise().norm().minCoeff();
+      if (dist < safe) {
+        ++report.removed;
+        continue;
+      }
+      report.closest_fluid_to_membrane_m = std::min(report.closest_fluid_to_membrane_m, dist);
+      const bool in = inside_polygon(cell, x);
+      pos.push_back(x);
+      type.push_back(ParticleType::fluid);
+      phase.push_back(in ? Phase::inner : Phase::plasma);
+      mu.push_back(in ? mu_in : mu_out);
+      ++(in ? report.inner : report.plasma);
+    }
+  CoupledState s;
+  for (Eigen::Index k = 0; k < cell.cols(); ++k) {
+    s.membrane.push_back(static_cast<int>(pos.size()));
+    pos.push_back(cell.col(k));
+    type.push_back(ParticleType::membrane);
+    phase.push_back(Phase::solid);
+    mu.push_back(0.5 * (mu_in + mu_out));
+    ++report.membrane;
+  }
+  for (int layer = 0; layer < static_cast<int>(p.wall_layers); ++layer)
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < nx; ++i) {
+        const double y = side == 0 ? -(layer + 0.5) * d0 : channel.height_m + (layer + 0.5) * d0;
+        pos.emplace_back((i + 0.5) * d0, y);
+        const bool with_pressure = layer < pressure_wall_rows;
+        type.push_back(with_pressure ? ParticleType::wall : ParticleType::dummy);
+        phase.push_back(Phase::solid);
+        mu.push_back(mu_out);
+        ++(with_pressure ? report.wall : report.dummy);
+      }
+  const int n = static_cast<int>(pos.size());
+  auto& q = s.particles;
+  q.position_m.resize(2, n);
+  q.velocity_m_s.setZero(2, n);
+  q.pressure_Pa.setZero(n);
+  q.number_density.setZero(n);
+  q.density_kg_m3.setConstant(n, p.density_kg_m3);
+  q.viscosity_Pa_s.resize(n);
+  q.type = type;
+  q.phase = phase;
+  for (int k = 0; k < n; ++k) {
+    q.position_m.col(k) = pos[static_cast<std::size_t>(k)];
+    q.viscosity_Pa_s(k) = mu[static_cast<std::size_t>(k)];
+    if (type[static_cast<std::size_t>(k)] == ParticleType::wall || type[static_cast<std::size_t>(k)] == ParticleType::dummy)
+      q.velocity_m_s(0, k) = q.position_m(1, k) < 0 ? channel.bottom_wall_speed_m_s : channel.top_wall_speed_m_s;
+  }
+  s.area0_m2 = membrane::signed_area(cell);
+  s.inner_count = report.inner;
+  return s;
+}
+
+} // namespace rbc::coupled

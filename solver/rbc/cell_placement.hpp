@@ -1,0 +1,42 @@
+#pragma once
+// Cell placement (Sec. II C, Fig. 1(c)): the shape polygon centred in the channel on a square
+// lattice of spacing d0; lattice particles inside the membrane become inner fluid (mu_in),
+// outside plasma (mu_out); none is kept closer than a safe distance to a membrane particle.
+#include "solver/membrane/shape_file.hpp"
+#include "solver/rbc/case_parameters.hpp"
+#include "solver/rbc/coupled_state.hpp"
+
+#include <string>
+
+namespace rbc::coupled {
+
+struct PlacementReport {
+  int plasma = 0;
+  int inner = 0;
+  int membrane = 0;
+  int wall = 0;            ///< wall particles with a pressure unknown
+  int dummy = 0;           ///< deeper wall layers (number density and viscosity only)
+  int removed = 0;         ///< lattice fluid particles dropped for being too close to the membrane
+  double closest_fluid_to_membrane_m = 0.0;
+  [[nodiscard]] std::string text() const;
+};
+
+/// Rows of pressure-carrying wall particles per wall; the remaining wall layers are dummies.
+inline constexpr int pressure_wall_rows = 2;
+
+/// The channel the case describes (sizes must be whole multiples of d0; InputError otherwise).
+Channel make_channel(const CaseParameters& p);
+
+/// The springs from the shape file and the case: l0_I = the file's own element lengths;
+/// reference angle alpha*theta0_i ("shape") or theta0_uniform_rad ("uniform").
+MembraneModel make_membrane_model(const CaseParameters& p, const membrane::ShapeFile& shape);
+
+/// Builds the initial particles. Order: fluid and membrane particles first (the mobile
+/// ones), then wall and dummy rows. InputError if the cell does not fit in the channel.
+/// Membrane particles: density rho, viscosity the arithmetic mean of mu_in and mu_out — the
+/// paper gives them "the averaged properties of the membrane and its neighbouring fluid", and
+/// a membrane particle borders plasma on one side and inner fluid on the other.
+CoupledState place_cell(const CaseParameters& p, const Channel& channel, const membrane::ShapeFile& shape,
+                        PlacementReport& report);
+
+} // namespace rbc::coupled

@@ -1,0 +1,365 @@
+#include "solver/rbc/coupled_step.hpp"
+
+#include "solver/common/error.hpp"
+#include "solver/membrane/polygon.hpp"
+#include "solver/membrane/spring_energy.hpp"
+
+#include <unsupported/Eigen/IterativeSolvers>
+
+#include <chrono>
+#include <cmath>
+
+namespace rbc::coupled {
+
+using mps::ParticleType;
+using Triplet = Eigen::Triplet<double>;
+constexpr double dim = 2.0; // the d of the MPS operators
+
+LatticeKernel LatticeKernel::make(double d0, double radius_over_d0) {
+  LatticeKernel k;
+  k.radius_m = radius_over_d0 * d0;
+  double sw = 0, swr2 = 0;
+  const int m = static_cast<int>(std::ceil(radius_over_d0)) + 1;
+  for (int i = -m; i <= m; ++i)
+    for (int j = -m; j <= m; ++j) {
+      const double r = std::hypot(i, j) * d0;
+      if (r <= 0.0 || r >= k.radius_m) continue;
+      sw += k.weight(r);
+      swr2 += k.weight(r) * r * r;
+    }
+  k.n0 = sw;
+  k.lambda_m2 = swr2 / sw;
+  return k;
+}
+
+namespace {
+bool mobile(ParticleType t) { return t == ParticleType::fluid || t == ParticleType::membrane; }
+bool carries_pressure(ParticleType t) { return t != ParticleType::dummy; }
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+CoupledStep::CoupledStep(const CaseParameters& p, const Channel& channel, const MembraneModel& model)
+    : p_(p), channel_(channel), model_(model),
+      viscous_(LatticeKernel::make(p.d0_m, p.re_viscosity_over_d0)),
+      pressure_(LatticeKernel::make(p.d0_m, p.re_pressure_over_d0)) {}
+
+double CoupledStep::time_step(const CoupledState& s) const {
+  double umax = std::abs(p_.wall_speed_m_s);
+  for (int i = 0; i < s.particles.size(); ++i)
+    if (mobile(s.particles.type[static_cast<std::size_t>(i)])) umax = std::max(umax, s.particles.velocity_m_s.col(i).norm());
+  return umax > 0 ? std::min(p_.dt_max_s, p_.courant * p_.d0_m / umax) : p_.dt_max_s;
+}
+
+void CoupledStep::find_neighbours(const CoupledState& s) {
+  pairs_ = find_pairs(s.particles.position_m, std::max(viscous_.radius_m, pressure_.radius_m), channel_.length_m);
+  // Unknowns: two velocity components per mobile particle, one pressure per non-dummy
+  // particle, and the area multiplier.
+  const int n = s.particles.size();
+  velocity_index_.assign(static_cast<std::size_t>(n), -1);
+  pressure_index_.assign(static_cast<std::size_t>(n), -1);
+  int next = 0;
+  for (int i = 0; i < n; ++i)
+    if (mobile(s.particles.type[static_cast<std::size_t>(i)])) velocity_index_[static_cast<std::size_t>(i)] = (next += 2) - 2;
+  velocity_rows_ = next;
+  for (int i = 0; i < n; ++i)
+    if (carries_pressure(s.particles.type[static_cast<std::size_t>(i)])) pressure_index_[static_cast<std::size_t>(i)] = next++;
+  area_index_ = p_.area_constraint ? next++ : -1;
+  unknowns_ = next;
+  first_membrane_ = s.membrane.front();
+}
+
+void CoupledStep::compute_number_density(CoupledState& s, StepDiagnostics& d) const {
+  auto& n = s.particles.number_density;
+  n.setZero();
+  for (const auto& q : pairs_) {
+    const double w = pressure_.weight(q.distance_m);
+    n(q.i) += w;
+    n(q.j) += w;
+  }
+  double sum = 0, worst = 0;
+  int count = 0;
+  for (int i = 0; i < s.particles.size(); ++i)
+    if (s.particles.phase[static_cast<std::size_t>(i)] == mps::Phase::inner) {
+      const double dev = (n(i) - pressure_.n0) / pressure_.n0;
+      sum += dev;
+      worst = std::max(worst, std::abs(dev));
+      ++count;
+    }
+  d.inner_density_mean_deviation = count ? sum / count : 0.0;
+  d.inner_density_max_deviation = worst;
+}
+
+Eigen::Matrix2Xd CoupledStep::membrane_forces(const CoupledState& s, std::vector<Triplet>& t, double dt) const {
+  const Eigen::Matrix2Xd r = s.membrane_positions(channel_.length_m);
+  membrane::Points gradient = membrane::Points::Zero(2, r.cols());
+  membrane::add_gradient(model_.stretch, r, gradient); // Eq. (1)
+  membrane::add_gradient(model_.bending, r, gradient); // Eqs. (2)/(5)
+  // Implicit springs: F(r + dt u) ~ F - dt H u; in the momentum row (times rho, divided by
+  // m/h = rho d0^2) that is (dt/d0^2) H u on the left.
+  const int offset = velocity_index_[static_cast<std::size_t>(first_membrane_)];
+  const double scale = dt / (p_.d0_m * p_.d0_m);
+  membrane::add_psd_hessian(model_.stretch, r, t, offset, scale);
+  membrane::add_psd_hessian(model_.bending, r, t, offset, scale);
+  return -gradient; // Eq. (3): F_i = -dW/dr_i
+}
+
+void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force, std::vector<Triplet>& t,
+                           Eigen::VectorXd& rhs, double dt) const {
+  const auto& P = s.particles;
+  const double rho = p_.density_kg_m3, d0 = p_.d0_m;
+  const double c_visc = 2 * dim / (viscous_.lambda_m2 * viscous_.n0);
+  const double c_grad = dim / pressure_.n0;
+  const double c_lap = 2 * dim / (pressure_.lambda_m2 * pressure_.n0);
+  const double tau = p_.stabiliser_tau_over_dt * dt;
+  rhs.setZero(unknowns_);
+  auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };
+  auto prs = [&](int i) { return pressure_index_[static_cast<std::size_t>(i)]; };
+
+  // Inertia and the spring force (Eq. 4: h F_i / m_i with m_i = h rho d0^2).
+  for (int i = 0; i < P.size(); ++i) {
+    if (vel(i) < 0) continue;
+    for (int a = 0; a < 2; ++a) {
+      t.emplace_back(vel(i) + a, vel(i) + a, rho / dt);
+      rhs(vel(i) + a) += rho * P.velocity_m_s(a, i) / dt;
+    }
+  }
+  for (std::size_t k = 0; k < s.membrane.size(); ++k)
+    for (int a = 0; a < 2; ++a)
+      rhs(vel(s.membrane[k]) + a) += force(a, static_cast<Eigen::Index>(k)) / (d0 * d0);
+
+  for (const auto& q : pairs_) {
+    const int i = q.i, j = q.j;
+    // Viscous term, -mu <lap u> with the pairwise harmonic-mean viscosity (continuous shear
+    // stress across the plasma / membrane / inner-fluid interfaces).
+    const double wv = viscous_.weight(q.distance_m);
+    if (wv > 0 && (vel(i) >= 0 || vel(j) >= 0)) {
+      const double mi = P.viscosity_Pa_s(i), mj = P.viscosity_Pa_s(j);
+      const double a = c_visc * 2 * mi * mj / (mi + mj) * wv;
+      for (int c = 0; c < 2; ++c) {
+        if (vel(i) >= 0) {
+          t.emplace_back(vel(i) + c, vel(i) + c, a);
+          if (vel(j) >= 0) t.emplace_back(vel(i) + c, vel(j) + c, -a);
+          else rhs(vel(i) + c) += a * P.velocity_m_s(c, j);
+        }
+        if (vel(j) >= 0) {
+          t.emplace_back(vel(j) + c, vel(j) + c, a);
+          if (vel(i) >= 0) t.emplace_back(vel(j) + c, vel(i) + c, -a);
+          else rhs(vel(j) + c) += a * P.velocity_m_s(c, i);
+        }
+      }
+    }
+    const double wp = pressure_.weight(q.distance_m);
+    if (wp <= 0) continue;
+    // Divergence rows D (both particles' rows hold g.(u_j - u_i)) and the adjoint gradient -D^T.
+    const Eigen::Vector2d g = c_grad * wp / (q.distance_m * q.distance_m) * q.r_ij_m;
+    for (int row_particle : {i, j}) {
+      const int row = prs(row_particle);
+      if (row < 0) continue;
+      for (int c = 0; c < 2; ++c) {
+        for (auto [particle, sign] : {std::pair{j, 1.0}, std::pair{i, -1.0}}) {
+          const double coeff = sign * g(c);
+          if (vel(particle) >= 0) {
+            t.emplace_back(row, vel(particle) + c, coeff);
+            t.emplace_back(vel(particle) + c, row, -coeff);
+          } else {
+            rhs(row) -= coeff * P.velocity_m_s(c, particle);
+          }
+        }
+      }
+    }
+    // Stabiliser C = -(tau/rho) L_p.
+    if (prs(i) >= 0 && prs(j) >= 0) {
+      const double a = tau / rho * c_lap * wp;
+      t.emplace_back(prs(i), prs(i), a);
+      t.emplace_back(prs(j), prs(j), a);
+      t.emplace_back(prs(i), prs(j), -a);
+      t.emplace_back(prs(j), prs(i), -a);
+    }
+  }
+  // Density-drift source and a small compressibility on the diagonal, which fixes the
+  // otherwise free constant in the pressure of this closed (periodic, walled) domain.
+  const double compressibility = 1e-6 * dt / (rho * d0 * d0);
+  for (int i = 0; i < P.size(); ++i) {
+    if (prs(i) < 0) continue;
+    t.emplace_back(prs(i), prs(i), compressibility);
+    rhs(prs(i)) += p_.density_source_gamma * (P.number_density(i) - pressure_.n0) / (pressure_.n0 * dt);
+  }
+  // Enclosed-area row: grad(A).u_membrane = (A0 - A)/dt; its multiplier is the transmural pressure.
+  if (area_index_ >= 0) {
+    const Eigen::Matrix2Xd r = s.membrane_positions(channel_.length_m);
+    const Eigen::Matrix2Xd grad_area = membrane::signed_area_gradient(r);
+    const double area = membrane::signed_area(r);
+    for (std::size_t k = 0; k < s.membrane.size(); ++k)
+      for (int c = 0; c < 2; ++c) {
+        const double a = grad_area(c, static_cast<Eigen::Index>(k)) / (d0 * d0);
+        t.emplace_back(vel(s.membrane[k]) + c, area_index_, -a);
+        t.emplace_back(area_index_, vel(s.membrane[k]) + c, a);
+      }
+    rhs(area_index_) = (s.area0_m2 - area) / (dt * d0 * d0);
+    t.emplace_back(area_index_, area_index_, compressibility * 1e-2); // keeps the system quasi-definite
+  }
+}
+
+namespace {
+/// Preconditioner for Eigen's GMRES: the exact LDL^T factor of an earlier step's matrix.
+class EarlierFactor {
+public:
+  using StorageIndex = int;
+  enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
+  template <typename M> EarlierFactor& analyzePattern(const M&) { return *this; }
+  template <typename M> EarlierFactor& factorize(const M&) { return *this; }
+  template <typename M> EarlierFactor& compute(const M&) { return *this; }
+  template <typename Rhs> Eigen::VectorXd solve(const Rhs& b) const { return factor->solve(Eigen::VectorXd(b)); }
+  [[nodiscard]] Eigen::ComputationInfo info() const { return Eigen::Success; }
+  const CoupledStep::Factor* factor = nullptr;
+};
+} // namespace
+
+void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
+                        StepDiagnostics& d, long step) {
+  // The constraint rows are negated, so the system is symmetric and quasi-definite (A SPD, the
+  // negated stabiliser + compressibility block negative definite, the area row with a tiny
+  // negative diagonal): such a matrix has an LDL^T factorisation for every symmetric ordering
+  // (Vanderbei, SIAM J. Optim. 5:100, 1995), so a sparse LDL^T without pivoting is used.
+  // The factorisation is the expensive part and the particles move little per step, so it is
+  // redone every `refactor_every_steps` steps (and whenever GMRES preconditioned with it does
+  // not converge); in between GMRES solves the current system with it as preconditioner.
+  // Refactoring on fixed step numbers keeps a restart bitwise identical.
+  const auto t0 = std::chrono::steady_clock::now();
+  Eigen::VectorXd flip = Eigen::VectorXd::Ones(unknowns_);
+  flip.tail(unknowns_ - velocity_rows_).setConstant(-1.0);
+  const Eigen::SparseMatrix<double> sym = flip.asDiagonal() * m;
+  const Eigen::VectorXd b = flip.cwiseProduct(rhs);
+  bool solved = false;
+  if (factor_ && factor_->rows() == unknowns_ && step % p_.refactor_every_steps != 0) {
+    Eigen::GMRES<Eigen::SparseMatrix<double>, EarlierFactor> gmres;
+    gmres.preconditioner().factor = factor_.get();
+    gmres.setTolerance(1e-11);
+    gmres.setMaxIterations(40);
+    gmres.set_restart(40);
+    gmres.compute(sym);
+    x = gmres.solve(b);
+    d.iterations = static_cast<int>(gmres.iterations());
+    solved = gmres.info() == Eigen::Success && x.allFinite();
+  }
+  if (!solved) {
+    factor_ = std::make_unique<Factor>();
+    factor_->compute(sym);
+    ensure_numerics(factor_->info() == Eigen::Success, "coupled solve: sparse LDL^T factorisation failed at ",
+                    unknowns_, " unknowns");
+    x = factor_->solve(b);
+    ++d.factorisations;
+  }
+  d.residual = (sym * x - b).norm() / std::max(b.norm(), 1e-300);
+  ensure_numerics(x.allFinite() && d.residual < 1e-6, "coupled solve: relative residual ", d.residual);
+  d.solve_ms = ms_since(t0);
+}
+
+int CoupledStep::apply_collisions(CoupledState& s) const {
+  // Koshizuka-type collision model: pairs closer than c d0 that approach each other lose
+  // (1 + e)/2 of their approach velocity each (equal masses), a wall partner none.
+  if (p_.collision_distance_over_d0 <= 0) return 0;
+  auto& P = s.particles;
+  const double limit = p_.collision_distance_over_d0 * p_.d0_m, e = p_.collision_restitution;
+  int count = 0;
+  for (const auto& q : pairs_) {
+    if (q.distance_m >= limit) continue;
+    const bool mi = mobile(P.type[static_cast<std::size_t>(q.i)]), mj = mobile(P.type[static_cast<std::size_t>(q.j)]);
+    if (!mi && !mj) continue;
+    const Eigen::Vector2d n = q.r_ij_m / q.distance_m;
+    const double approach = (P.velocity_m_s.col(q.j) - P.velocity_m_s.col(q.i)).dot(n);
+    if (approach >= 0) continue;
+    ++count;
+    if (mi && mj) {
+      const double dv = 0.5 * (1 + e) * approach;
+      P.velocity_m_s.col(q.i) += dv * n;
+      P.velocity_m_s.col(q.j) -= dv * n;
+    } else if (mi) {
+      P.velocity_m_s.col(q.i) += (1 + e) * approach * n;
+    } else {
+      P.velocity_m_s.col(q.j) -= (1 + e) * approach * n;
+    }
+  }
+  return count;
+}
+
+void CoupledStep::shift_fluid_particles(CoupledState& s) const {
+  // delta r_i = -beta d0 sum_j (w_ij/n0) r_ij/|r_ij|, capped; on the pairs of this step with
+  // separations advanced by the step's velocities. Membrane and walls are not shifted.
+  if (p_.shifting_beta <= 0) return;
+  auto& P = s.particles;
+  Eigen::Matrix2Xd shift = Eigen::Matrix2Xd::Zero(2, P.size());
+  for (const auto& q : pairs_) {
+    const double w = pressure_.weight(q.distance_m);
+    if (w <= 0) continue;
+    const Eigen::Vector2d e = q.r_ij_m / q.distance_m;
+    shift.col(q.i) -= w / pressure_.n0 * e;
+    shift.col(q.j) += w / pressure_.n0 * e;
+  }
+  const double cap = p_.shifting_cap_over_d0 * p_.d0_m;
+  for (int i = 0; i < P.size(); ++i) {
+    if (P.type[static_cast<std::size_t>(i)] != ParticleType::fluid) continue;
+    Eigen::Vector2d dr = p_.shifting_beta * p_.d0_m * shift.col(i);
+    if (dr.norm() > cap) dr *= cap / dr.norm();
+    P.position_m.col(i) += dr;
+  }
+}
+
+StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StepDiagnostics d;
+  d.dt_s = dt;
+  auto& P = s.particles;
+
+  find_neighbours(s);
+  compute_number_density(s, d);
+  std::vector<Triplet> triplets;
+  triplets.reserve(pairs_.size() * 24);
+  const Eigen::Matrix2Xd force = membrane_forces(s, triplets, dt);
+  Eigen::VectorXd rhs;
+  assemble(s, force, triplets, rhs, dt);
+  Eigen::SparseMatrix<double> m(unknowns_, unknowns_);
+  m.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::VectorXd x;
+  solve(m, rhs, x, d, s.step);
+
+  // Correction: the solved velocity, pressure and transmural pressure.
+  for (int i = 0; i < P.size(); ++i) {
+    if (velocity_index_[static_cast<std::size_t>(i)] >= 0)
+      P.velocity_m_s.col(i) = x.segment<2>(velocity_index_[static_cast<std::size_t>(i)]);
+    if (pressure_index_[static_cast<std::size_t>(i)] >= 0) P.pressure_Pa(i) = x(pressure_index_[static_cast<std::size_t>(i)]);
+  }
+  s.transmural_pressure_Pa = area_index_ >= 0 ? x(area_index_) : 0.0;
+  d.transmural_pressure_Pa = s.transmural_pressure_Pa;
+
+  d.collisions = apply_collisions(s);
+  for (int i = 0; i < P.size(); ++i)
+    if (velocity_index_[static_cast<std::size_t>(i)] >= 0) P.position_m.col(i) += dt * P.velocity_m_s.col(i);
+  // Shifting uses this step's pairs with separations advanced by the step.
+  for (auto& q : pairs_) {
+    q.r_ij_m += dt * (P.velocity_m_s.col(q.j) - P.velocity_m_s.col(q.i));
+    q.distance_m = q.r_ij_m.norm();
+  }
+  shift_fluid_particles(s);
+  for (int i = 0; i < P.size(); ++i) {
+    P.position_m(0, i) = std::fmod(P.position_m(0, i), channel_.length_m);
+    if (P.position_m(0, i) < 0) P.position_m(0, i) += channel_.length_m;
+  }
+  d.min_pair_distance_m = 1e300;
+  for (const auto& q : pairs_) {
+    d.min_pair_distance_m = std::min(d.min_pair_distance_m, q.distance_m);
+    if (q.distance_m < 0.6 * p_.d0_m) ++d.pairs_closer_than_0_6_d0;
+  }
+  d.max_speed_m_s = 0;
+  for (int i = 0; i < P.size(); ++i) d.max_speed_m_s = std::max(d.max_speed_m_s, P.velocity_m_s.col(i).norm());
+  ensure_numerics(P.position_m.allFinite() && P.velocity_m_s.allFinite(), "non-finite position or velocity at step ",
+                  s.step);
+  s.time_s += dt;
+  ++s.step;
+  d.step_ms = ms_since(t0);
+  return d;
+}
+
+} // namespace rbc::coupled

@@ -1,0 +1,94 @@
+#pragma once
+// One time step of the coupled fluid-membrane model: Tsubota & Wada 2010, Eq. (4) — MPS
+// (Koshizuka & Oka 1996) fluid with the membrane spring force h F_i / m_i on the membrane
+// particles — solved as one sparse system for velocity and pressure, because a separate
+// density-based MPS projection at a flow-limited step is too weak against the membrane's
+// elastic stress (see /work/shared/notes/mps-reference.md, last section, and issue 9):
+//
+//   [ A    -D^T   -a ] [u]   [b]      A = rho/dt I - L_mu + (dt/d0^2) H   (viscous Laplacian with
+//   [ D     C      0 ] [p] = [s]          pairwise harmonic-mean viscosity, PSD spring Hessian H)
+//   [ a^T   0      0 ] [P]   [g]      D = MPS divergence, -D^T its adjoint gradient
+//                                     C = -(tau/rho) L_p (stabiliser), s = gamma (n - n0)/(n0 dt)
+//                                     a = grad(enclosed area)/d0^2, g = a.(A0 - A)/dt-row
+//
+// P, the area row's multiplier, is a uniform transmural pressure on the membrane [Pa]. After
+// the solve: a collision model (pairs closer than c d0 lose part of their approach velocity),
+// the explicit position update, and particle shifting of fluid particles (Xu, Stansby &
+// Laurence, JCP 228:6703, 2009), because the adjoint gradient has no short-range repulsion.
+#include "solver/rbc/case_parameters.hpp"
+#include "solver/rbc/coupled_state.hpp"
+#include "solver/rbc/neighbour_pairs.hpp"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <memory>
+#include <string>
+
+namespace rbc::coupled {
+
+/// n0 and lambda of the MPS weight w = r_e/r - 1 summed over the interior square lattice.
+struct LatticeKernel {
+  double radius_m = 0, n0 = 0, lambda_m2 = 0;
+  static LatticeKernel make(double d0_m, double radius_over_d0);
+  [[nodiscard]] double weight(double r) const { return r < radius_m ? radius_m / r - 1.0 : 0.0; }
+};
+
+/// What one step measured (written to angles.csv and the log).
+struct StepDiagnostics {
+  double dt_s = 0;
+  double solve_ms = 0;
+  double step_ms = 0;
+  double residual = 0;            ///< relative residual of the linear solve
+  double transmural_pressure_Pa = 0;
+  double inner_density_mean_deviation = 0; ///< mean (n - n0)/n0 of inner fluid, at the step start
+  double inner_density_max_deviation = 0;  ///< max |n - n0|/n0 of inner fluid
+  int collisions = 0;
+  int factorisations = 0;   ///< LDL^T factorisations this step (0: GMRES with an earlier one)
+  int iterations = 0;       ///< GMRES iterations
+  int pairs_closer_than_0_6_d0 = 0;
+  double min_pair_distance_m = 0;
+  double max_speed_m_s = 0;
+};
+
+class CoupledStep {
+public:
+  using Factor = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>;
+
+  CoupledStep(const CaseParameters& p, const Channel& channel, const MembraneModel& model);
+
+  /// Time step from the flow: courant d0 / max(u0, largest particle speed).
+  [[nodiscard]] double time_step(const CoupledState& s) const;
+
+  /// Advances the state by one step of length dt. Throws NumericalError on NaN or solver failure.
+  StepDiagnostics advance(CoupledState& s, double dt);
+
+  [[nodiscard]] int unknowns() const { return unknowns_; }
+
+private:
+  void find_neighbours(const CoupledState& s);
+  void compute_number_density(CoupledState& s, StepDiagnostics& d) const;
+  Eigen::Matrix2Xd membrane_forces(const CoupledState& s, std::vector<Eigen::Triplet<double>>& hessian,
+                                   double dt) const;
+  void assemble(const CoupledState& s, const Eigen::Matrix2Xd& force, std::vector<Eigen::Triplet<double>>& t,
+                Eigen::VectorXd& rhs, double dt) const;
+  void solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
+             StepDiagnostics& d, long step);
+  int apply_collisions(CoupledState& s) const;
+  void shift_fluid_particles(CoupledState& s) const;
+
+  CaseParameters p_;
+  Channel channel_;
+  MembraneModel model_;
+  LatticeKernel viscous_, pressure_;
+  std::vector<Pair> pairs_;        ///< within the viscous radius (the larger one)
+  std::vector<int> velocity_index_; ///< per particle: first velocity unknown, or -1
+  std::vector<int> pressure_index_; ///< per particle: pressure unknown, or -1
+  int area_index_ = -1;
+  int velocity_rows_ = 0;
+  std::unique_ptr<Factor> factor_;
+  int unknowns_ = 0;
+  int first_membrane_ = 0;
+};
+
+} // namespace rbc::coupled
