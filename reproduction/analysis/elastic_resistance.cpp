@@ -81,4 +81,36 @@ double max_resistance_force(const ElasticResistance& model, int samples) {
   return best;
 }
 
+ResistanceCurve nodal_shift_resistance_curve(const membrane::Points& shape, const Eigen::VectorXd& theta0_rad,
+                                             double alpha, double k_B_N, double fluid_force_N_per_m) {
+  const Eigen::Index N = shape.cols();
+  require(theta0_rad.size() == N, "nodal shift: ", theta0_rad.size(), " reference angles for ", N, " particles");
+  const Eigen::VectorXd theta = membrane::turning_angles(shape);
+  const double perimeter = membrane::perimeter(shape);
+  std::vector<double> energy(static_cast<std::size_t>(N) + 1);
+  for (Eigen::Index k = 0; k <= N; ++k) {
+    double sum = 0.0;
+    for (Eigen::Index j = 0; j < N; ++j) {
+      const double half = 0.5 * (theta(((j - k) % N + N) % N) - alpha * theta0_rad(j));
+      sum += std::tan(half) * std::tan(half);
+    }
+    energy[static_cast<std::size_t>(k)] = 0.5 * k_B_N * sum; // Eq. (5)
+  }
+  ResistanceCurve c;
+  const double step = perimeter / static_cast<double>(N);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    const double F = (energy[static_cast<std::size_t>(k) + 1] - energy[static_cast<std::size_t>(k)]) / step; // Eq. (6)
+    c.L_star.push_back((static_cast<double>(k) + 0.5) / static_cast<double>(N));
+    c.L_m.push_back(c.L_star.back() * perimeter);
+    c.E_B_N.push_back(0.5 * (energy[static_cast<std::size_t>(k)] + energy[static_cast<std::size_t>(k) + 1]));
+    c.F_Mem_N_per_m.push_back(F);
+    c.F_star.push_back(F / fluid_force_N_per_m);
+  }
+  const auto max_it = std::max_element(c.F_star.begin(), c.F_star.end());
+  c.F_star_max = *max_it;
+  c.L_star_at_max = c.L_star[static_cast<std::size_t>(max_it - c.F_star.begin())];
+  c.F_star_min = *std::min_element(c.F_star.begin(), c.F_star.end());
+  return c;
+}
+
 } // namespace rbc::analysis

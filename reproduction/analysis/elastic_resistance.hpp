@@ -54,6 +54,13 @@ struct ResistanceCurve {
 
 ResistanceCurve resistance_curve(const ElasticResistance& model, double fluid_force_N_per_m, int samples);
 
+/// The interpolation-free variant: the material is shifted by whole particles (L = k·L_P/N,
+/// material point j onto node j − k, with the node's own turning angle), E_B(k) from Eq. (5)
+/// and F_Mem = ΔE_B/ΔL between consecutive shifts (Eq. 6 as a difference quotient), placed at
+/// L* = (k + ½)/N. A cross-check of the spline-based curve, with no interpolation at all.
+ResistanceCurve nodal_shift_resistance_curve(const membrane::Points& shape, const Eigen::VectorXd& theta0_rad,
+                                             double alpha, double k_B_N, double fluid_force_N_per_m);
+
 /// max over the same samples of F_Mem [N/m] only (no energies, no storage): for level searches.
 double max_resistance_force(const ElasticResistance& model, int samples);
 

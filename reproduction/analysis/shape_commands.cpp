@@ -66,15 +66,19 @@ nlohmann::json elastic_force_sensitivity(const std::filesystem::path& shape_file
       hi = std::max(hi, f);
     }
   }
+  // No interpolation at all: shifts by whole particles and difference quotients of E_B.
+  const double nodal = nodal_shift_resistance_curve(shape.r_m, shape.theta0_rad, alpha, k_B, F_Fld).F_star_max;
   return {{"runs", runs}, {"F_star_max_min", lo}, {"F_star_max_max", hi},
-          {"relative_spread", (hi - lo) / (0.5 * (hi + lo))}};
+          {"relative_spread", (hi - lo) / (0.5 * (hi + lo))},
+          {"nodal_shift_F_star_max", nodal},
+          {"nodal_shift_note", "material shifted by whole particles, F_Mem as the difference quotient of E_B"}};
 }
 
 CommandOutcome run_elastic_force(const ElasticForceRequest& q) {
   const std::vector<std::string> results = {"elastic_force.csv", "elastic_force.json", "elastic_force.png"};
-  prepare_output_directory(q.out_dir, results, q.force);
   require(q.ca_b > 0.0 && std::isfinite(q.ca_b), "--ca-b must be positive, got ", q.ca_b);
   require(q.alpha >= 0.0 && std::isfinite(q.alpha), "--alpha must be >= 0, got ", q.alpha);
+  prepare_output_directory(q.out_dir, results, q.force);
 
   // 1. The fixed shape and its natural state (Eq. 5's θ0 from the shape file).
   const membrane::ShapeFile shape = membrane::read_shape_file(q.shape_file);

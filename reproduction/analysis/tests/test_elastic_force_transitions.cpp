@@ -73,15 +73,19 @@ void check_transition(const Transition& t) {
   const double printed = F_star_max(shape, t.ca_b, t.alpha, CapillaryMapping::printed, PeriodicKind::cspline);
   const double coarse = F_star_max(shape, t.ca_b, t.alpha, CapillaryMapping::paper_runs, PeriodicKind::cspline, 500);
   const double fine = F_star_max(shape, t.ca_b, t.alpha, CapillaryMapping::paper_runs, PeriodicKind::cspline, 8000);
+  const double nodal = nodal_shift_resistance_curve(shape.r_m, shape.theta0_rad, t.alpha,
+                                                   bending_constant_from_capillary(t.ca_b, 1000.0, CapillaryMapping::paper_runs),
+                                                   fluid_force_scale()).F_star_max;
   const bool pass = ours >= lo && ours <= hi;
   std::printf("shape: %s (%ld particles)\n", g_shape_file.c_str(), static_cast<long>(shape.r_m.cols()));
   std::printf("F*_Max(Ca_B = %g, alpha = %g):\n"
               "  paper-runs mapping (k_B = %.3g N), cspline, 2000 samples: %.5f  <- verdict: %s [%g, %g]\n"
               "  paper-runs, akima:                                   %.5f (%+.2f %%)\n"
               "  paper-runs, cspline, 500 / 8000 samples:             %.5f / %.5f\n"
+              "  paper-runs, whole-particle shifts, no interpolation: %.5f\n"
               "  printed mapping (k_B = %.3g N), cspline:              %.5f\n",
               t.ca_b, t.alpha, bending_constant_from_capillary(t.ca_b, 1000.0, CapillaryMapping::paper_runs), ours,
-              pass ? "PASS, inside" : "FAIL, outside", lo, hi, akima, 100.0 * (akima / ours - 1.0), coarse, fine,
+              pass ? "PASS, inside" : "FAIL, outside", lo, hi, akima, 100.0 * (akima / ours - 1.0), coarse, fine, nodal,
               bending_constant_from_capillary(t.ca_b, 1000.0, CapillaryMapping::printed), printed);
   EXPECT_TRUE(pass) << "F*_Max(" << t.ca_b << ", " << t.alpha << ") = " << ours
                     << " (mapping paper-runs, cspline) is outside the paper's range [" << lo << ", " << hi

@@ -34,6 +34,22 @@ Points dimpled(int N) {
   }
   return r;
 }
+// The same curve with particles at equal arc-length steps, like a relaxed membrane (k_L >> k_B).
+Points dimpled_equal_arc(int N) {
+  const int M = 200 * N;
+  const Points dense = dimpled(M);
+  std::vector<double> s(M + 1, 0.0);
+  for (int i = 0; i < M; ++i) s[i + 1] = s[i] + (dense.col((i + 1) % M) - dense.col(i)).norm();
+  Points r(2, N);
+  int i = 0;
+  for (int k = 0; k < N; ++k) {
+    const double target = s[M] * k / N;
+    while (s[i + 1] < target) ++i;
+    const double w = (target - s[i]) / (s[i + 1] - s[i]);
+    r.col(k) = (1 - w) * dense.col(i) + w * dense.col((i + 1) % M);
+  }
+  return r;
+}
 } // namespace
 
 TEST(ElasticResistance, CircleHasNoResistance) {
@@ -125,4 +141,15 @@ TEST(TransitionLines, LinesPassThroughTheirThresholds) {
       EXPECT_GT(lines.alpha[t][2], lines.alpha[t][0]);
     }
   }
+}
+
+TEST(ElasticResistance, WholeParticleShiftsAgreeWithTheSplineCurve) {
+  // On a smooth, finely sampled shape the interpolation-free difference quotients follow the
+  // spline curve closely (they differ by the sinc factor of a one-particle difference).
+  const Points r = dimpled_equal_arc(192);
+  const Eigen::VectorXd theta0 = rbc::membrane::turning_angles(r);
+  const ElasticResistance model(r, theta0, 3.5, 2e-11, PeriodicKind::cspline);
+  const double spline = resistance_curve(model, fluid_force_scale(), 4000).F_star_max;
+  const double nodal = nodal_shift_resistance_curve(r, theta0, 3.5, 2e-11, fluid_force_scale()).F_star_max;
+  EXPECT_NEAR(nodal / spline, 1.0, 0.01);
 }
