@@ -53,6 +53,8 @@ def angle_plot(run_dir, summary):
                          ("Phi_OA_over_pi", "{:.3f}")):
             if summary.get(key) is not None:
                 parts.append(key + " = " + fmt.format(summary[key]))
+        if summary.get("motion") == "undetermined" and summary.get("reason"):
+            parts.append(summary["reason"][:110])
         title += "\n" + ", ".join(parts)
     ax.set_title(title, fontsize=9)
     ax.legend(loc="upper right", fontsize=8, ncol=3)
