@@ -1,0 +1,125 @@
+// Verification of the coupled model (issues 5 and 9) at the paper's resolution and the step the
+// solver uses for production runs (Courant 1, dt = 4e-5 s), shortened for CI:
+//  - cell at rest (walls still), uniform theta0 = 0, stiffest Ca_B = 0.05 (k_B = 2e-9 N):
+//    enclosed area within 0.5 % over 50 steps (2 ms; the issue's 50 ms is left to longer runs);
+//  - shear, uniform theta0 = 0, Ca_B = 0.5, to gamma t = 4: area and perimeter within 1 %;
+//  - both: no fluid particle on the wrong side of the membrane in any step, the inner-fluid
+//    mean number-density deviation |<n> - n0|/n0 below 10 %.
+// The shape comes from the rbc_shape fixture (rbc-shape's shape.csv).
+#include "solver/common/error.hpp"
+#include "solver/rbc/case_reader.hpp"
+#include "solver/rbc/coupled_run.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <iterator>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+using namespace rbc::coupled;
+
+namespace {
+
+std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string n; std::getline(header, n, ',');) names.push_back(n);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string v;
+    for (std::size_t k = 0; k < names.size() && std::getline(row, v, ','); ++k) cols[names[k]].push_back(std::stod(v));
+  }
+  return cols;
+}
+
+std::map<std::string, std::vector<double>> run_case(const std::string& name, const std::vector<std::string>& set) {
+  RunOptions o;
+  o.parameters = read_case(std::nullopt, set);
+  o.shape_file = RBC_SHAPE_FILE;
+  o.out_dir = std::filesystem::path(RBC_OUT_DIR) / name;
+  o.force = true;
+  std::ostringstream terminal;
+  run_coupled(o, terminal);
+  std::cout << terminal.str().substr(terminal.str().rfind("done:")) ;
+  return read_csv(o.out_dir / "angles.csv");
+}
+
+void check_conservation(const std::map<std::string, std::vector<double>>& c, double area_bound, std::size_t steps) {
+  const auto& area = c.at("area_m2");
+  ASSERT_GE(area.size(), steps + 1); // more rows if a particle outran the walls and shortened dt
+  double worst = 0, worst_density = 0;
+  for (std::size_t k = 0; k < area.size(); ++k) {
+    worst = std::max(worst, std::abs(area[k] / area[0] - 1));
+    EXPECT_EQ(c.at("inner_particles_outside")[k], 0) << "step " << k;
+    EXPECT_EQ(c.at("plasma_particles_inside")[k], 0) << "step " << k;
+    EXPECT_EQ(c.at("fluid_beyond_walls")[k], 0) << "step " << k;
+    if (k > 0) worst_density = std::max(worst_density, std::abs(c.at("inner_density_mean_deviation")[k]));
+  }
+  std::cout << "largest area drift " << 100 * worst << " %, largest inner mean density deviation "
+            << 100 * worst_density << " %\n";
+  EXPECT_LT(worst, area_bound);
+  EXPECT_LT(worst_density, 0.10);
+}
+
+} // namespace
+
+TEST(CoupledConservation, CellAtRestStiffestUniformFlatNaturalState) {
+  const auto c = run_case("rest_ca0.05_theta0", {"natural_state=uniform", "theta0_uniform_rad=0", "wall_speed_m_s=0",
+                                                 "k_b_N=2e-9", "dt_max_s=4e-5", "max_steps=50", "output_every_gamma_t=1"});
+  check_conservation(c, 0.005, 50);
+}
+
+TEST(CoupledConservation, ShearUniformFlatNaturalStateCaB05) {
+  const auto c = run_case("shear_ca0.5_theta0", {"natural_state=uniform", "theta0_uniform_rad=0", "ca_b=0.5",
+                                                 "end_gamma_t=4"});
+  check_conservation(c, 0.01, 100);
+  const auto& perimeter = c.at("perimeter_m");
+  EXPECT_LT(std::abs(perimeter.back() / perimeter.front() - 1), 0.01);
+}
+
+TEST(CoupledRestart, ContinuesBitwiseIdentically) {
+  // Run A: 20 steps straight. Run B: 10 steps, then --restart to the same end. angles.csv must
+  // agree byte for byte (same thread count, refactorisations on fixed step numbers).
+  const std::vector<std::string> base{"ca_b=1", "checkpoint_every_gamma_t=0.4", "output_every_gamma_t=0.4"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), base.begin(), base.end());
+    return extra;
+  };
+  const auto dir = std::filesystem::path(RBC_OUT_DIR);
+  RunOptions a;
+  a.parameters = read_case(std::nullopt, with({"end_gamma_t=0.8"}));
+  a.shape_file = RBC_SHAPE_FILE;
+  a.out_dir = dir / "restart_a";
+  a.force = true;
+  std::ostringstream sink;
+  run_coupled(a, sink);
+  RunOptions b = a;
+  b.parameters = read_case(std::nullopt, with({"end_gamma_t=0.4"}));
+  b.out_dir = dir / "restart_b";
+  run_coupled(b, sink);
+  b.parameters = read_case(std::nullopt, with({"end_gamma_t=0.8"}));
+  b.restart_dir = b.out_dir;
+  b.force = false;
+  run_coupled(b, sink);
+  auto slurp = [](const std::filesystem::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string ta = slurp(a.out_dir / "angles.csv"), tb = slurp(b.out_dir / "angles.csv");
+  EXPECT_GT(std::count(ta.begin(), ta.end(), '\n'), 20);
+  EXPECT_EQ(ta, tb);
+  EXPECT_EQ(slurp(a.out_dir / "checkpoint.bin"), slurp(b.out_dir / "checkpoint.bin"));
+  // A restart under another case is refused.
+  RunOptions c = b;
+  c.parameters = read_case(std::nullopt, with({"end_gamma_t=1.2", "alpha=0.5"}));
+  EXPECT_THROW(run_coupled(c, sink), rbc::InputError);
+}
