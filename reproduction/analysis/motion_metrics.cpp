@@ -298,6 +298,15 @@ nlohmann::json to_json(const MotionSummary& s, const MotionSettings& settings) {
   j["T_LA_over_T_Mem"] = (s.gammaT_LA && s.gammaT_Mem) ? nlohmann::json(s.gammaT_LA->mean / s.gammaT_Mem->mean)
                                                        : nlohmann::json(nullptr);
   j["membrane_sense"] = s.membrane_sense < 0 ? "clockwise" : (s.membrane_sense > 0 ? "counter-clockwise" : "none");
+  // The paper's figures show clockwise tank-treading with Φ_LA > 0 (Sec. III A). A run that turns
+  // counter-clockwise (e.g. the walls of Sec. II C taken literally in a y-up frame) is its mirror
+  // image under y -> -y: periods and amplitudes are unchanged, angles change sign.
+  const bool mirrored = s.membrane_sense > 0;
+  j["paper_frame"] = {{"mirrored", mirrored},
+                      {"Phi_LA_over_pi", s.Phi_LA_over_pi ? nlohmann::json((mirrored ? -1.0 : 1.0) * s.Phi_LA_over_pi->mean)
+                                                          : nlohmann::json(nullptr)},
+                      {"note", "angles as in the paper's clockwise frame: sign of Phi_LA flipped if the membrane "
+                               "turned counter-clockwise; periods and Phi_OA are unaffected"}};
   j["transient_discarded_gamma_t"] = s.transient_gamma_t;
   j["window_gamma_t"] = {s.transient_gamma_t, s.window_end_gamma_t};
   j["cycles_Mem"] = s.cycles_Mem;

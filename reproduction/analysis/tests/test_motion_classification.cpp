@@ -174,3 +174,17 @@ TEST(RunDirectory, SummaryIsWrittenEvenWhenPlottingFails) {
   EXPECT_EQ(j["plots"]["status"], "failed");
   fs::remove_all(dir);
 }
+
+TEST(MotionClassification, CounterClockwiseRunIsReportedWithItsMirrorImage) {
+  // The mirror image (y -> -y) of clockwise tank-treading at +0.11π.
+  const auto mem = membrane(67.0);
+  const auto s = synthetic([](double) { return -0.11 * pi; }, [mem](double g) { return -mem(g); }, 300.0, 0.1);
+  const MotionSummary m = analyse_motion(s);
+  ASSERT_EQ(m.motion, "tank-treading") << m.reason;
+  EXPECT_EQ(m.membrane_sense, 1);
+  EXPECT_NEAR(m.gammaT_Mem->mean, 67.0, 1e-3);
+  EXPECT_NEAR(m.Phi_LA_over_pi->mean, -0.11, 1e-9);
+  const auto j = to_json(m, {});
+  EXPECT_TRUE(j["paper_frame"]["mirrored"].get<bool>());
+  EXPECT_NEAR(j["paper_frame"]["Phi_LA_over_pi"].get<double>(), 0.11, 1e-9);
+}
