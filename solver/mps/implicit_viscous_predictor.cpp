@@ -94,10 +94,13 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
   if (coupled_entries_.empty()) {
     report_.coupled = false;
     solver_.set_matrix(matrix_);
+    // Both components are measured against the norm of the whole right-hand side: a small
+    // cross-flow component need not be solved to 1e-6 of itself.
+    const double reference = rhs.norm();
     for (int c = 0; c < 2; ++c) {
       Eigen::VectorXd b = rhs.row(c).transpose();
       Eigen::VectorXd x = guess.row(c).transpose();
-      report_.component[c] = solver_.solve(b, x);
+      report_.component[c] = solver_.solve(b, x, reference);
       solution.row(c) = x.transpose();
     }
   } else {

@@ -37,10 +37,12 @@ namespace rbc::mps {
 
 struct ViscousPredictorSettings {
   /// Jacobi-preconditioned CG, warm-started from u^k: the mass term rho/dt bounds the
-  /// condition number independently of N, so the iteration count does not grow with the
-  /// domain; relative residual 1e-6 bounds the velocity error at ~1e-6 of |u| (the matrix is
-  /// >= rho/dt), three decades under the 0.1 % noise level. See BENCHMARKS.md.
-  SpdSolverSettings solver{SpdSolverMethod::jacobi_cg, 1.0e-6, 2000};
+  /// condition number independently of N. Relative residual (against the norm of both
+  /// components' right-hand side) 1e-5 bounds the velocity error at ~1e-5 of |u| (the matrix
+  /// is >= rho/dt). Measured on 1,000 shear steps (BENCHMARKS.md): 1e-6 and 1e-5 give the same
+  /// Couette error (1.2e-4 / 1.1e-4 of u0) and cross-flow noise (2.3e-3 / 2.4e-3 of u0), 1e-4
+  /// raises them to 6.2e-4 and 6.5e-3; 1e-5 costs 40 % fewer iterations than 1e-6.
+  SpdSolverSettings solver{SpdSolverMethod::jacobi_cg, 1.0e-5, 2000};
   /// d_i is floored at this fraction of d0 in the wall extrapolation (a fluid particle on
   /// the wall plane would otherwise divide by zero).
   double wall_distance_floor_over_d0 = 0.1;

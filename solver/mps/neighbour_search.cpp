@@ -50,14 +50,39 @@ void NeighbourSearch::rebuild(const Eigen::Matrix2Xd& position_m) {
     for (int k = 0; k < n; ++k) sorted_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_[static_cast<std::size_t>(k)])]++)] = k;
   }
 
+  // Coordinates in cell order, with x wrapped into [0, L): the inner loops then read
+  // contiguous memory, and a neighbour cell across the seam gets one constant x shift instead
+  // of a per-pair minimum-image rounding.
+  sorted_x_.resize(static_cast<std::size_t>(n));
+  sorted_y_.resize(static_cast<std::size_t>(n));
+  for (int s = 0; s < n; ++s) {
+    const int k = sorted_[static_cast<std::size_t>(s)];
+    double x = std::fmod(position_m(0, k), length_m_);
+    if (x < 0.0) x += length_m_;
+    sorted_x_[static_cast<std::size_t>(s)] = x;
+    sorted_y_[static_cast<std::size_t>(s)] = position_m(1, k);
+  }
+  const std::size_t expected = pairs_.capacity();
+  pairs_.reserve(expected > 0 ? expected : static_cast<std::size_t>(n) * 16);
+
   const double cutoff2 = cutoff_m_ * cutoff_m_;
-  auto check = [&](int a, int b) {
-    Eigen::Vector2d d = position_m.col(b) - position_m.col(a);
-    d.x() -= length_m_ * std::round(d.x() / length_m_);
-    const double r2 = d.squaredNorm();
-    if (r2 < cutoff2) {
-      if (a < b) pairs_.push_back({a, b, d, std::sqrt(r2)});
-      else pairs_.push_back({b, a, -d, std::sqrt(r2)});
+  const double* xs = sorted_x_.data();
+  const double* ys = sorted_y_.data();
+  const int* ids = sorted_.data();
+  // dx = (x_b + image_shift) - x_a, computed as x_b - (x_a - image_shift).
+  auto scan = [&](int begin, int end, int nbegin, int nend, double image_shift, bool same) {
+    for (int s = begin; s < end; ++s) {
+      const double xa = xs[s] - image_shift, ya = ys[s];
+      const int a = ids[s];
+      for (int t = same ? s + 1 : nbegin; t < nend; ++t) {
+        const double dx = xs[t] - xa, dy = ys[t] - ya;
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= cutoff2) continue;
+        const int b = ids[t];
+        const double r = std::sqrt(r2);
+        if (a < b) pairs_.push_back({a, b, Eigen::Vector2d(dx, dy), r});
+        else pairs_.push_back({b, a, Eigen::Vector2d(-dx, -dy), r});
+      }
     }
   };
   // Half stencil: the cell itself (pairs within), then right, upper-left, upper, upper-right.
@@ -67,17 +92,24 @@ void NeighbourSearch::rebuild(const Eigen::Matrix2Xd& position_m) {
       const int c = cy * cells_x_ + cx;
       const int begin = cell_start_[static_cast<std::size_t>(c)];
       const int end = cell_start_[static_cast<std::size_t>(c) + 1];
-      for (int s = begin; s < end; ++s)
-        for (int t = s + 1; t < end; ++t) check(sorted_[static_cast<std::size_t>(s)], sorted_[static_cast<std::size_t>(t)]);
+      if (begin == end) continue;
+      scan(begin, end, begin, end, 0.0, true);
       for (const auto& off : stencil) {
         const int ny = cy + off[1];
         if (ny >= cells_y) continue;
-        const int nx = (cx + off[0] + cells_x_) % cells_x_;
+        int nx = cx + off[0];
+        // image_shift: what to add to the neighbour cell's x to get its image next to this cell.
+        double image_shift = 0.0;
+        if (nx < 0) {
+          nx += cells_x_;
+          image_shift = -length_m_;
+        } else if (nx >= cells_x_) {
+          nx -= cells_x_;
+          image_shift = length_m_;
+        }
         const int nc = ny * cells_x_ + nx;
-        const int nbegin = cell_start_[static_cast<std::size_t>(nc)];
-        const int nend = cell_start_[static_cast<std::size_t>(nc) + 1];
-        for (int s = begin; s < end; ++s)
-          for (int t = nbegin; t < nend; ++t) check(sorted_[static_cast<std::size_t>(s)], sorted_[static_cast<std::size_t>(t)]);
+        scan(begin, end, cell_start_[static_cast<std::size_t>(nc)], cell_start_[static_cast<std::size_t>(nc) + 1],
+             image_shift, false);
       }
     }
   }

@@ -40,6 +40,8 @@ private:
   std::vector<int> cell_start_;
   std::vector<int> sorted_;
   std::vector<int> cell_of_;
+  std::vector<double> sorted_x_;
+  std::vector<double> sorted_y_;
 };
 
 } // namespace rbc::mps

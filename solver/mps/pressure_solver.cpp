@@ -3,16 +3,25 @@
 #include "solver/common/error.hpp"
 #include "solver/mps/operators.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 namespace rbc::mps {
 
 PressureSolver::PressureSolver(const KernelConstants& pressure_kernel, PressureSolverSettings settings)
     : kernel_(pressure_kernel), settings_(settings), solver_(settings.solver) {
+  rbc::require(settings.aggregate_size_over_radius >= 0.5 && settings.aggregate_size_over_radius <= 20.0,
+               "pressure: aggregate_size_over_radius must be in [0.5, 20], got ", settings.aggregate_size_over_radius);
   rbc::require(settings.density_source_weight >= 0.0 && settings.density_source_weight <= 1.0,
                "pressure: density_source_weight (gamma) must be in [0, 1], got ", settings.density_source_weight);
-  rbc::require(settings.relative_compressibility > 0.0 && settings.relative_compressibility < 1.0,
-               "pressure: relative_compressibility must be in (0, 1), got ", settings.relative_compressibility);
+  rbc::require(settings.relative_compressibility >= 0.0 && settings.relative_compressibility < 1.0,
+               "pressure: relative_compressibility must be in [0, 1), got ", settings.relative_compressibility);
+  rbc::require(settings.relative_compressibility > 0.0 || settings.solver.method == SpdSolverMethod::jacobi_cg ||
+                   settings.solver.method == SpdSolverMethod::two_level_cg,
+               "pressure: relative_compressibility = 0 (singular matrix) works only with CG methods, not ",
+               to_string(settings.solver.method));
 }
 
 void PressureSolver::solve(Particles& p, const Eigen::Matrix2Xd& u_star, const std::vector<NeighbourPair>& pairs,
@@ -64,6 +73,33 @@ void PressureSolver::solve(Particles& p, const Eigen::Matrix2Xd& u_star, const s
   x.array() -= x.mean();
   assembly_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  if (settings_.solver.method == SpdSolverMethod::two_level_cg) {
+    // Square bins of the current positions (edge aggregate_size_over_radius r_e).
+    const double a = settings_.aggregate_size_over_radius * kernel_.radius_m;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (int u = 0; u < m; ++u) {
+      lo = lo.cwiseMin(p.position_m.col(particle[static_cast<std::size_t>(u)]));
+      hi = hi.cwiseMax(p.position_m.col(particle[static_cast<std::size_t>(u)]));
+    }
+    const int columns = static_cast<int>((hi.x() - lo.x()) / a) + 1;
+    std::vector<int> aggregate(static_cast<std::size_t>(m));
+    int count = 0;
+    for (int u = 0; u < m; ++u) {
+      const Eigen::Vector2d r = p.position_m.col(particle[static_cast<std::size_t>(u)]) - lo;
+      const int g = static_cast<int>(r.y() / a) * columns + static_cast<int>(r.x() / a);
+      aggregate[static_cast<std::size_t>(u)] = g;
+      count = std::max(count, g + 1);
+    }
+    // Drop empty aggregates (renumber densely) so the coarse matrix has no empty rows.
+    std::vector<int> dense(static_cast<std::size_t>(count), -1);
+    int used = 0;
+    for (auto& g : aggregate) {
+      if (dense[static_cast<std::size_t>(g)] < 0) dense[static_cast<std::size_t>(g)] = used++;
+      g = dense[static_cast<std::size_t>(g)];
+    }
+    solver_.set_aggregates(std::move(aggregate), used);
+  }
   solver_.set_matrix(matrix_);
   report_ = solver_.solve(b, x);
   x.array() -= x.mean();

@@ -1,10 +1,12 @@
 #include "solver/mps/sparse_spd_solver.hpp"
 
 #include "solver/common/error.hpp"
+#include "solver/mps/two_level_preconditioner.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -21,6 +23,7 @@ std::string to_string(SpdSolverMethod m) {
   case SpdSolverMethod::jacobi_cg: return "jacobi_cg";
   case SpdSolverMethod::incomplete_cholesky_cg: return "incomplete_cholesky_cg";
   case SpdSolverMethod::cholmod: return "cholmod";
+  case SpdSolverMethod::two_level_cg: return "two_level_cg";
   }
   return "unknown";
 }
@@ -33,6 +36,10 @@ struct SparseSpdSolver::Impl {
   std::optional<JacobiCg> jacobi;
   std::optional<IcCg> ic;
   std::optional<Cholmod> cholmod;
+  using TwoLevelCg = Eigen::ConjugateGradient<SparseMatrixRM, Eigen::Lower | Eigen::Upper, TwoLevelPreconditioner>;
+  std::optional<TwoLevelCg> two_level;
+  std::shared_ptr<const std::vector<int>> aggregates;
+  int aggregate_count = 0;
   Eigen::SparseMatrix<double> column_major;
   const SparseMatrixRM* a = nullptr;
 };
@@ -45,6 +52,11 @@ SparseSpdSolver::SparseSpdSolver(SpdSolverSettings settings) : settings_(setting
 SparseSpdSolver::~SparseSpdSolver() = default;
 SparseSpdSolver::SparseSpdSolver(SparseSpdSolver&&) noexcept = default;
 SparseSpdSolver& SparseSpdSolver::operator=(SparseSpdSolver&&) noexcept = default;
+
+void SparseSpdSolver::set_aggregates(std::vector<int> aggregate_of, int count) {
+  impl_->aggregates = std::make_shared<const std::vector<int>>(std::move(aggregate_of));
+  impl_->aggregate_count = count;
+}
 
 void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -63,6 +75,15 @@ void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
     impl_->ic->compute(a);
     rbc::ensure_numerics(impl_->ic->info() == Eigen::Success, "incomplete Cholesky factorisation failed");
     break;
+  case SpdSolverMethod::two_level_cg:
+    rbc::ensure_numerics(impl_->aggregates && static_cast<Eigen::Index>(impl_->aggregates->size()) == a.rows(),
+                         "two_level_cg: set_aggregates() must give one aggregate per unknown");
+    if (!impl_->two_level) impl_->two_level.emplace();
+    impl_->two_level->setMaxIterations(settings_.max_iterations);
+    impl_->two_level->preconditioner().set_aggregates(impl_->aggregates, impl_->aggregate_count);
+    impl_->two_level->compute(a);
+    rbc::ensure_numerics(impl_->two_level->preconditioner().info() == Eigen::Success, "two-level coarse factorisation failed");
+    break;
   case SpdSolverMethod::cholmod:
     if (!impl_->cholmod) impl_->cholmod.emplace();
     impl_->column_major = a;  // symmetric: same entries, CHOLMOD wants CSC
@@ -73,26 +94,33 @@ void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
   setup_s_ = seconds_since(t0);
 }
 
-SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) { return solve(b, x, b.norm()); }
+
+SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double reference_norm) {
   rbc::ensure_numerics(impl_->a != nullptr, "SparseSpdSolver::solve called before set_matrix");
+  const double bn = b.norm();
+  // Eigen's criterion is relative to ||b||: rescale the tolerance to the common reference.
+  const double tolerance =
+      bn > 0.0 ? std::min(0.5, settings_.relative_tolerance * std::max(reference_norm, bn) / bn) : settings_.relative_tolerance;
   SpdSolveReport report;
   report.setup_s = setup_s_;
   const auto t0 = std::chrono::steady_clock::now();
   auto run_cg = [&](auto& cg) {
+    cg.setTolerance(tolerance);
     x = cg.solveWithGuess(b, x);
     report.iterations = static_cast<int>(cg.iterations());
-    report.relative_residual = cg.error();
+    report.relative_residual = cg.error() * bn / std::max(reference_norm, bn);
     rbc::ensure_numerics(cg.info() == Eigen::Success, "conjugate gradients (", to_string(settings_.method),
-                         ") did not converge: relative residual ", cg.error(), " after ", cg.iterations(),
+                         ") did not converge: relative residual ", report.relative_residual, " after ", cg.iterations(),
                          " iterations (tolerance ", settings_.relative_tolerance, ")");
   };
   switch (settings_.method) {
   case SpdSolverMethod::jacobi_cg: run_cg(*impl_->jacobi); break;
   case SpdSolverMethod::incomplete_cholesky_cg: run_cg(*impl_->ic); break;
+  case SpdSolverMethod::two_level_cg: run_cg(*impl_->two_level); break;
   case SpdSolverMethod::cholmod: {
     x = impl_->cholmod->solve(b);
-    const double bn = b.norm();
-    report.relative_residual = bn > 0.0 ? (b - *impl_->a * x).norm() / bn : 0.0;
+    report.relative_residual = bn > 0.0 ? (b - *impl_->a * x).norm() / std::max(reference_norm, bn) : 0.0;
     rbc::ensure_numerics(impl_->cholmod->info() == Eigen::Success, "CHOLMOD solve failed");
     break;
   }
@@ -106,7 +134,7 @@ void SymmetricPairAssembler::reset(int n_unknowns) {
   pairs_.clear();
 }
 
-void SymmetricPairAssembler::build(SparseMatrixRM& a) const {
+void SymmetricPairAssembler::build(SparseMatrixRM& a) {
   const int n = static_cast<int>(diagonal_.size());
   std::vector<int> count(static_cast<std::size_t>(n) + 1, 0);
   for (int i = 0; i < n; ++i) count[static_cast<std::size_t>(i) + 1] = 1;
@@ -137,21 +165,21 @@ void SymmetricPairAssembler::build(SparseMatrixRM& a) const {
     inner[k] = e.i;
     values[k] = e.v;
   }
-  // Insertion sort of each short row by column (merging is not needed: pairs are unique).
-  for (int i = 0; i < n; ++i) {
-    for (int k = outer[i] + 1; k < outer[i + 1]; ++k) {
-      const int c = inner[k];
-      const double v = values[k];
-      int m = k - 1;
-      while (m >= outer[i] && inner[m] > c) {
-        inner[m + 1] = inner[m];
-        values[m + 1] = values[m];
-        --m;
-      }
-      inner[m + 1] = c;
-      values[m + 1] = v;
+  // Sort the columns of each row by transposing once: scattering the unsorted rows by column
+  // visits rows in increasing order, so every row of the transpose comes out sorted. The
+  // matrix is symmetric, so the transpose is the matrix itself. O(nnz), no per-row sort.
+  sorted_inner_.resize(static_cast<std::size_t>(nnz));
+  sorted_values_.resize(static_cast<std::size_t>(nnz));
+  std::copy(count.begin(), count.end() - 1, fill.begin());
+  for (int r = 0; r < n; ++r) {
+    for (int k = outer[r]; k < outer[r + 1]; ++k) {
+      const int dst = fill[static_cast<std::size_t>(inner[k])]++;
+      sorted_inner_[static_cast<std::size_t>(dst)] = r;
+      sorted_values_[static_cast<std::size_t>(dst)] = values[k];
     }
   }
+  std::copy(sorted_inner_.begin(), sorted_inner_.end(), inner);
+  std::copy(sorted_values_.begin(), sorted_values_.end(), values);
 }
 
 } // namespace rbc::mps

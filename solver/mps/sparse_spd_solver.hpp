@@ -9,10 +9,16 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace rbc::mps {
 
-enum class SpdSolverMethod { jacobi_cg, incomplete_cholesky_cg, cholmod };
+enum class SpdSolverMethod {
+  jacobi_cg,              ///< Eigen CG, diagonal preconditioner
+  incomplete_cholesky_cg, ///< Eigen CG, Eigen IncompleteCholesky (natural ordering)
+  cholmod,                ///< CHOLMOD supernodal Cholesky (direct)
+  two_level_cg,           ///< Eigen CG, Jacobi + aggregation coarse level (needs set_aggregates)
+};
 
 [[nodiscard]] std::string to_string(SpdSolverMethod m);
 
@@ -40,12 +46,18 @@ public:
   SparseSpdSolver(SparseSpdSolver&&) noexcept;
   SparseSpdSolver& operator=(SparseSpdSolver&&) noexcept;
 
+  /// For two_level_cg: the spatial aggregate of each unknown (see TwoLevelPreconditioner).
+  void set_aggregates(std::vector<int> aggregate_of, int count);
+
   /// Sets up the preconditioner or factorisation for A (kept until the next call).
   /// Throws NumericalError if a factorisation fails (A not positive definite).
   void set_matrix(const SparseMatrixRM& a);
   /// x holds the initial guess on entry (CG warm start) and the solution on exit. Throws
   /// NumericalError if CG does not reach the tolerance within max_iterations.
   SpdSolveReport solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  /// As solve(), but stops at ||b - A x|| <= relative_tolerance * reference_norm (for several
+  /// right-hand sides measured against one common scale, e.g. both velocity components).
+  SpdSolveReport solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double reference_norm);
 
   [[nodiscard]] const SpdSolverSettings& settings() const { return settings_; }
   [[nodiscard]] double last_setup_s() const { return setup_s_; }
@@ -67,12 +79,14 @@ public:
   void add_pair(int i, int j, double off_diagonal) { pairs_.push_back({i, j, off_diagonal}); }
   [[nodiscard]] double diagonal(int i) const { return diagonal_[static_cast<std::size_t>(i)]; }
   /// Writes the matrix into `a` (reusing its storage).
-  void build(SparseMatrixRM& a) const;
+  void build(SparseMatrixRM& a);
 
 private:
   struct Entry { int i; int j; double v; };
   std::vector<double> diagonal_;
   std::vector<Entry> pairs_;
+  std::vector<int> sorted_inner_;
+  std::vector<double> sorted_values_;
 };
 
 } // namespace rbc::mps

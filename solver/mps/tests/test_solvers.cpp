@@ -66,8 +66,12 @@ TEST(SparseSpdSolver, AllMethodsAgreeOnViscousMatrix) {
   Eigen::VectorXd b(pred.unknown_count());
   for (int i = 0; i < b.size(); ++i) b[i] = g(rng);
   Eigen::VectorXd reference;
-  for (auto m : {SpdSolverMethod::cholmod, SpdSolverMethod::jacobi_cg, SpdSolverMethod::incomplete_cholesky_cg}) {
+  for (auto m : {SpdSolverMethod::cholmod, SpdSolverMethod::jacobi_cg, SpdSolverMethod::incomplete_cholesky_cg,
+                 SpdSolverMethod::two_level_cg}) {
     SparseSpdSolver solver({m, 1e-10, 5000});
+    std::vector<int> aggregates(static_cast<std::size_t>(b.size()));
+    for (int i = 0; i < b.size(); ++i) aggregates[static_cast<std::size_t>(i)] = i / 16;
+    solver.set_aggregates(aggregates, static_cast<int>((b.size() + 15) / 16));
     solver.set_matrix(pred.matrix());
     Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
     const auto r = solver.solve(b, x);
@@ -138,11 +142,19 @@ TEST(PressureSolver, NullSpaceHandledAndDivergenceRemoved) {
       const double x = p.position_m(0, i), y = p.position_m(1, i);
       u_star(0, i) = 1e-3 * std::sin(2 * M_PI * x / L) * std::sin(M_PI * y / H);
     }
+  const double dt = 4e-5;
+  // The default solver (two-level CG on the singular system) against CHOLMOD with the tiny
+  // compressibility shift: the same pressure up to the tolerance.
   PressureSolverSettings ps;
   ps.solver = {SpdSolverMethod::cholmod, 1e-10, 100};
   PressureSolver solver(k, ps);
-  const double dt = 4e-5;
+  PressureSolverSettings iterative;
+  iterative.relative_compressibility = 0.0;
+  iterative.solver.relative_tolerance = 1e-10;
+  Particles q = p;
+  PressureSolver(k, iterative).solve(q, u_star, s.pairs(), dt);
   solver.solve(p, u_star, s.pairs(), dt);
+  EXPECT_LT((q.pressure_Pa - p.pressure_Pa).norm() / p.pressure_Pa.norm(), 1e-6);
   double mean = 0.0;
   int m = 0;
   for (int i = 0; i < p.size(); ++i)

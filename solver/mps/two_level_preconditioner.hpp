@@ -1,0 +1,90 @@
+#pragma once
+// Two-level additive preconditioner for Eigen's ConjugateGradient:
+//   M^-1 r = D^-1 r + P A_c^-1 P^T r,   A_c = P^T A P,
+// with D the diagonal of A (Jacobi) and P the piecewise-constant prolongation from spatial
+// aggregates of particles (the caller assigns each unknown an aggregate, e.g. a square of
+// 4 d0). The coarse level removes the long-wavelength error that Jacobi-CG needs O(N^1/2)
+// iterations for on the pressure Poisson equation, so the iteration count stays flat as the
+// domain grows (aggregation-based two-level methods: e.g. Notay, ETNA 37:123, 2010; Vanek,
+// Mandel & Brezina, Computing 56:179, 1996 for the smoothed variant). The coarse matrix is
+// factorised with Eigen's SimplicialLDLT; a relative shift of 1e-10 on its diagonal keeps the
+// singular Neumann case factorisable (the residuals CG feeds it then have zero mean).
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <memory>
+#include <vector>
+
+namespace rbc::mps {
+
+class TwoLevelPreconditioner {
+public:
+  TwoLevelPreconditioner() = default;
+
+  /// Aggregate of each unknown in [0, count); must be set before compute().
+  void set_aggregates(std::shared_ptr<const std::vector<int>> aggregate_of, int count) {
+    aggregate_of_ = std::move(aggregate_of);
+    count_ = count;
+  }
+
+  template <typename MatrixType> TwoLevelPreconditioner& analyzePattern(const MatrixType&) { return *this; }
+  template <typename MatrixType> TwoLevelPreconditioner& factorize(const MatrixType& a) { return compute(a); }
+  template <typename MatrixType> TwoLevelPreconditioner& compute(const MatrixType& a) {
+    const auto n = a.rows();
+    inverse_diagonal_.resize(n);
+    const std::vector<int>& agg = *aggregate_of_;
+    // Each row touches only a few aggregates: sum its entries per aggregate first, so the
+    // triplet list is a few entries per row rather than one per non-zero.
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(static_cast<std::size_t>(n) * 6);
+    std::vector<int> local_aggregate;
+    std::vector<double> local_sum;
+    for (Eigen::Index r = 0; r < a.outerSize(); ++r) {
+      local_aggregate.clear();
+      local_sum.clear();
+      for (typename MatrixType::InnerIterator it(a, r); it; ++it) {
+        if (it.row() == it.col()) inverse_diagonal_[it.row()] = 1.0 / it.value();
+        const int g = agg[static_cast<std::size_t>(it.index())];
+        std::size_t slot = 0;
+        while (slot < local_aggregate.size() && local_aggregate[slot] != g) ++slot;
+        if (slot == local_aggregate.size()) {
+          local_aggregate.push_back(g);
+          local_sum.push_back(0.0);
+        }
+        local_sum[slot] += it.value();
+      }
+      const int row_aggregate = agg[static_cast<std::size_t>(r)];
+      for (std::size_t slot = 0; slot < local_aggregate.size(); ++slot)
+        t.emplace_back(row_aggregate, local_aggregate[slot], local_sum[slot]);
+    }
+    Eigen::SparseMatrix<double> coarse(count_, count_);
+    coarse.setFromTriplets(t.begin(), t.end());
+    const double shift = 1e-10 * coarse.diagonal().cwiseAbs().mean();
+    for (int c = 0; c < count_; ++c) coarse.coeffRef(c, c) += shift;
+    solver_.compute(coarse);
+    info_ = solver_.info();
+    return *this;
+  }
+
+  template <typename Rhs> Eigen::VectorXd solve(const Rhs& r) const {
+    const std::vector<int>& agg = *aggregate_of_;
+    Eigen::VectorXd restricted = Eigen::VectorXd::Zero(count_);
+    for (Eigen::Index i = 0; i < r.size(); ++i) restricted[agg[static_cast<std::size_t>(i)]] += r[i];
+    const Eigen::VectorXd coarse = solver_.solve(restricted);
+    Eigen::VectorXd z = inverse_diagonal_.cwiseProduct(r);
+    for (Eigen::Index i = 0; i < r.size(); ++i) z[i] += coarse[agg[static_cast<std::size_t>(i)]];
+    return z;
+  }
+
+  [[nodiscard]] Eigen::ComputationInfo info() const { return info_; }
+
+private:
+  std::shared_ptr<const std::vector<int>> aggregate_of_;
+  int count_ = 0;
+  Eigen::VectorXd inverse_diagonal_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  Eigen::ComputationInfo info_ = Eigen::Success;
+};
+
+} // namespace rbc::mps
