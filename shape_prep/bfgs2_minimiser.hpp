@@ -2,6 +2,12 @@
 // An independent route to the same minimum of W + Γ_A: GSL's vector BFGS2 quasi-Newton
 // minimiser (Fletcher's line search), started from the same perturbed circle. Used to check
 // that the damped dynamics of Eq. (A1) stopped at a true energy minimum.
+//
+// Its reach is limited by the energy, not the gradient: a residual force g along a stiff mode
+// (stiffness λ ≈ 100 k_B/l0²) lowers the energy by g²/(2λ), which for g ≈ 1e-7 k_B/l0 is
+// ≈ 5e-17 k_B, the rounding level of W + Γ_A ≈ 0.2 k_B. The line search then sees no decrease
+// and GSL reports no progress near max|F| ≈ 1e-7 k_B/l0, whatever the line-search settings;
+// the force-driven damped dynamics goes on to 1e-9.
 #include "shape_prep/appendix_a_model.hpp"
 #include "shape_prep/relaxation_result.hpp"
 

@@ -6,10 +6,9 @@
 
 namespace rbc::shape_prep {
 
-DampedDynamicsSettings DampedDynamicsSettings::for_model(const AppendixAModel& model) {
+DampedDynamicsSettings DampedDynamicsSettings::for_model(const AppendixAModel& model, double soft_mode_ratio) {
   constexpr double density_kg_m3 = 1.0e3; // blood plasma (Sec. II C)
   constexpr double thickness_m = 1.0;     // unit thickness h of the 2-D model
-  constexpr double soft_mode_ratio = 400.0;
   DampedDynamicsSettings s;
   s.m_S_kg = density_kg_m3 * model.l0_m() * model.l0_m() * thickness_m;
   const double lambda_max = model.stiffness_bound_N_m();
@@ -41,7 +40,9 @@ RelaxationResult DampedDynamicsRelaxation::run(const membrane::Points& start) co
     const membrane::Points force = -model_.gradient(r); // Eq. (A2)
     ++result.gradient_evaluations;
     const double residual = force.colwise().norm().maxCoeff() / force_scale;
-    ensure_numerics(std::isfinite(residual), "damped dynamics: non-finite force at step ", step);
+    ensure_numerics(std::isfinite(residual), "damped dynamics diverged (non-finite force) at step ", step,
+                    ": the membrane folded through a bending singularity (|θ − θ0| → π); a target area this far "
+                    "below the swollen cell's is out of the model's reach");
     if (residual < tolerance) {
       result.converged = true;
       result.stop_reason = "max |F_i| below tolerance";

@@ -15,11 +15,15 @@ struct DampedDynamicsSettings {
 
   /// m_S = ρ l0² h with ρ = 1.0e3 kg/m³ and h = 1 m, the mass a membrane particle carries in
   /// the coupled model (Eq. 4 with d0 = l0). Δt = 0.5 / ω_max, ω_max² = λ_max/m_S with λ_max
-  /// the model's stiffness bound: half the explicit stability limit of the stiffest mode.
-  /// μ_S = 2 √(m_S λ_soft) critically damps a soft mode of stiffness λ_soft = λ_max / 400
-  /// (400 ≈ the stiffness ratio of the stiffest to the bending-dominated cell-scale modes for
-  /// N = 48); stiffer modes are then underdamped but decay at rate μ_S/(2 m_S), softer ones overdamped.
-  static DampedDynamicsSettings for_model(const AppendixAModel& model);
+  /// the model's stiffness bound (73 k_B/l0² for the paper's case): half the explicit stability
+  /// limit of the stiffest mode. μ_S = 2 √(m_S λ_max / soft_mode_ratio) critically damps a mode
+  /// `soft_mode_ratio` times softer than the stiffest. The softest shape mode at the minimum is
+  /// ~4e4 times softer (1.6e-3 k_B/l0²), but damping that little lets the initial collapse
+  /// (area strain 43 %) overshoot and fold the membrane: for the paper's case ratios 25 … 6400
+  /// all converge to the same shape, up to where the particles sit along it (590k … 36k steps);
+  /// 25600 folds and diverges. The default
+  /// 400 keeps a factor 64 from that edge.
+  static DampedDynamicsSettings for_model(const AppendixAModel& model, double soft_mode_ratio = 400.0);
 };
 
 class DampedDynamicsRelaxation {

@@ -60,11 +60,6 @@ int main(int argc, char** argv) {
     std::printf("length %.4f um, concave thickness %.4f um, theta0 in [%.4f, %.4f] pi, area %.4f, perimeter %.4f\n",
                 m.length_m * 1e6, m.concave_thickness_m * 1e6, m.theta0_min_rad / M_PI, m.theta0_max_rad / M_PI,
                 m.area_ratio, m.perimeter_ratio);
-    if (!r.damped.converged) {
-      std::cerr << "rbc-shape: the damped dynamics did not reach the tolerance (" << r.damped.stop_reason
-                << "); raise --max-steps or --tolerance\n";
-      return 1;
-    }
     return 0;
   } catch (const rbc::InputError& e) {
     std::cerr << "rbc-shape: " << e.what() << "\n";

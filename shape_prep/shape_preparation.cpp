@@ -3,6 +3,7 @@
 #include "shape_prep/appendix_a_model.hpp"
 #include "shape_prep/bfgs2_minimiser.hpp"
 #include "shape_prep/damped_dynamics.hpp"
+#include "solver/common/error.hpp"
 
 namespace rbc::shape_prep {
 
@@ -35,6 +36,13 @@ PreparedShape ShapePreparation::compute() const {
 
 PreparedShape ShapePreparation::run(const std::filesystem::path& out_dir) const {
   PreparedShape out = compute();
+  // Never hand the solver a shape that is not an equilibrium or not a simple closed membrane.
+  const RelaxationResult& d = out.report.damped;
+  ensure_numerics(d.converged, "the damped dynamics did not converge (", d.stop_reason, " after ", d.steps,
+                  " steps, residual ", d.residual, " k_B/l0 > tolerance ", parameters_.tolerance,
+                  "); no files written: raise --max-steps or --tolerance");
+  ensure_numerics(membrane::is_simple(out.shape.r_m) && membrane::signed_area(out.shape.r_m) > 0.0,
+                  "the relaxed membrane intersects itself; no files written");
   membrane::write_shape_file(out_dir / "shape.csv", out.shape);
   write_shape_vtp(out_dir / "shape.vtp", out.shape, out.report);
   // shape.json last: its presence says the other two are complete.
