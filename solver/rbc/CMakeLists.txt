@@ -60,3 +60,7 @@ rbc_cli_failure(no_shape_option "--shape is required" ARGS --out @OUT@)
 rbc_cli_failure(cell_too_big "does not fit" ARGS ${S} --set channel_height_m=3.2e-6 --out @OUT@)
 rbc_cli_failure(existing_results "already|exist|--force" ARGS ${S} --out @OUT@ PREPARE existing)
 rbc_cli_failure(restart_without_checkpoint "no checkpoint.bin" ARGS ${S} --restart ${RBC_CLI_DIR} --out @OUT@)
+
+if(RBC_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

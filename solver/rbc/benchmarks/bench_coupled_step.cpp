@@ -1,0 +1,41 @@
+// Cost of one coupled step (solver/rbc/coupled_step.hpp) at the paper's resolution
+// (20 x 20 um, d0 = 0.4 um, ~2,900 particles, ~7,700 unknowns) at the production step
+// (Courant 1): the canonical case (Ca_B = 1, alpha = 1) and the stiffest one (Ca_B = 0.05).
+// Issue 5's target: the canonical case to gamma t = 200 (5,000 steps) in <= 60 s, i.e.
+// <= 12 ms per step. Counters: sparse factorisations and GMRES iterations per step.
+#include "solver/membrane/shape_file.hpp"
+#include "solver/rbc/case_reader.hpp"
+#include "solver/rbc/cell_placement.hpp"
+#include "solver/rbc/coupled_step.hpp"
+
+#include <benchmark/benchmark.h>
+
+using namespace rbc::coupled;
+
+namespace {
+void coupled_step(benchmark::State& bench, const std::vector<std::string>& set) {
+  const CaseParameters p = read_case(std::nullopt, set);
+  const auto shape = rbc::membrane::read_shape_file(RBC_BENCH_SHAPE);
+  const Channel channel = make_channel(p);
+  const MembraneModel model = make_membrane_model(p, shape);
+  PlacementReport report;
+  CoupledState s = place_cell(p, channel, shape, report);
+  CoupledStep step(p, channel, model);
+  for (int k = 0; k < 5; ++k) step.advance(s, step.time_step(s)); // start-up
+  double factorisations = 0, iterations = 0;
+  for (auto _ : bench) {
+    const StepDiagnostics d = step.advance(s, step.time_step(s));
+    factorisations += d.factorisations;
+    iterations += d.iterations;
+  }
+  bench.counters["factorisations_per_step"] = benchmark::Counter(factorisations, benchmark::Counter::kAvgIterations);
+  bench.counters["gmres_iterations_per_step"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  bench.counters["unknowns"] = step.unknowns();
+}
+} // namespace
+
+BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1, std::vector<std::string>{})
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_CAPTURE(coupled_step, stiffest_ca0_05_alpha1, std::vector<std::string>{"ca_b=0.05"})
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_MAIN();
