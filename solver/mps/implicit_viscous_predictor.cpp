@@ -85,18 +85,30 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
   const int m = unknown_count();
   Eigen::Matrix2Xd rhs = wall_rhs_;
   Eigen::Matrix2Xd guess(2, m);
+  Eigen::Matrix2Xd old_velocity(2, m);
   for (int u = 0; u < m; ++u) {
     const int k = particle_of_unknown_[static_cast<std::size_t>(u)];
+    old_velocity.col(u) = p.velocity_m_s.col(k);
     rhs.col(u) += p.density_kg_m3[k] / dt_s_ * p.velocity_m_s.col(k) + force_density_N_m3.col(k);
     guess.col(u) = p.velocity_m_s.col(k);
+    // Warm start: u^k plus the previous step's predictor increment (in a steady flow the
+    // predictor undoes the same viscous/pressure imbalance every step).
+    if (last_increment_.cols() == p.size()) guess.col(u) += last_increment_.col(k);
   }
   Eigen::Matrix2Xd solution(2, m);
   if (coupled_entries_.empty()) {
     report_.coupled = false;
     solver_.set_matrix(matrix_);
-    // Both components are measured against the norm of the whole right-hand side: a small
-    // cross-flow component need not be solved to 1e-6 of itself.
-    const double reference = rhs.norm();
+    // Tolerance reference: the residual of u^k, i.e. the force imbalance the step has to
+    // remove, over both components together. Relative to ||b|| instead (dominated by
+    // rho/dt u^k) the error per step would be a fixed fraction of |u| however small the
+    // step's change, and it accumulates as a lag over many short steps.
+    Eigen::Matrix2Xd residual_of_old(2, m);
+    for (int c = 0; c < 2; ++c) {
+      const Eigen::VectorXd old_u = old_velocity.row(c).transpose();
+      residual_of_old.row(c) = (rhs.row(c).transpose() - matrix_ * old_u).transpose();
+    }
+    const double reference = std::max(residual_of_old.norm(), 1e-12 * rhs.norm());
     for (int c = 0; c < 2; ++c) {
       Eigen::VectorXd b = rhs.row(c).transpose();
       Eigen::VectorXd x = guess.row(c).transpose();
@@ -120,6 +132,7 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
   }
   Eigen::Matrix2Xd u_star = p.velocity_m_s;
   for (int u = 0; u < m; ++u) u_star.col(particle_of_unknown_[static_cast<std::size_t>(u)]) = solution.col(u);
+  if (settings_.extrapolate_warm_start) last_increment_ = u_star - p.velocity_m_s;
   return u_star;
 }
 

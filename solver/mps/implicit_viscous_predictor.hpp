@@ -36,16 +36,21 @@
 namespace rbc::mps {
 
 struct ViscousPredictorSettings {
-  /// Jacobi-preconditioned CG, warm-started from u^k: the mass term rho/dt bounds the
-  /// condition number independently of N. Relative residual (against the norm of both
-  /// components' right-hand side) 1e-5 bounds the velocity error at ~1e-5 of |u| (the matrix
-  /// is >= rho/dt). Measured on 1,000 shear steps (BENCHMARKS.md): 1e-6 and 1e-5 give the same
-  /// Couette error (1.2e-4 / 1.1e-4 of u0) and cross-flow noise (2.3e-3 / 2.4e-3 of u0), 1e-4
-  /// raises them to 6.2e-4 and 6.5e-3; 1e-5 costs 40 % fewer iterations than 1e-6.
-  SpdSolverSettings solver{SpdSolverMethod::jacobi_cg, 1.0e-5, 2000};
+  /// Jacobi-preconditioned CG, warm-started from u^k + the previous increment. The mass term
+  /// rho/dt bounds the condition number independently of N. The tolerance is relative to the
+  /// residual of u^k over both components (the force imbalance the step removes), so the
+  /// step's change is solved to 0.1 % however small the step. Measured (BENCHMARKS.md): at
+  /// 1e-3 the start-up Couette errors agree with a 1e-6 solve to 4 digits and 1,000 shear
+  /// steps give the same profile error and cross-flow noise; 1e-2 needs ~45 % fewer
+  /// iterations but leaves ~3e-4 u0 of solver error in a 1,000-step transient; 1e-1 is
+  /// visibly wrong.
+  SpdSolverSettings solver{SpdSolverMethod::jacobi_cg, 1.0e-3, 2000};
   /// d_i is floored at this fraction of d0 in the wall extrapolation (a fluid particle on
   /// the wall plane would otherwise divide by zero).
   double wall_distance_floor_over_d0 = 0.1;
+  /// Start CG from u^k + (u* - u)_{previous step} instead of u^k (same particle numbering
+  /// assumed; a change in the particle count falls back to u^k).
+  bool extrapolate_warm_start = true;
 };
 
 struct ViscousSolveReport {
@@ -89,6 +94,7 @@ private:
   SparseMatrixRM matrix_;
   Eigen::Matrix2Xd wall_rhs_;  ///< sum of wall-pair terms a_ij beta u_w, per unknown
   std::vector<Eigen::Triplet<double>> coupled_entries_;
+  Eigen::Matrix2Xd last_increment_;
   SparseSpdSolver solver_;
   ViscousSolveReport report_;
 };

@@ -101,7 +101,7 @@ SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd&
   const double bn = b.norm();
   // Eigen's criterion is relative to ||b||: rescale the tolerance to the common reference.
   const double tolerance =
-      bn > 0.0 ? std::min(0.5, settings_.relative_tolerance * std::max(reference_norm, bn) / bn) : settings_.relative_tolerance;
+      bn > 0.0 ? std::clamp(settings_.relative_tolerance * reference_norm / bn, 1e-13, 0.5) : settings_.relative_tolerance;
   SpdSolveReport report;
   report.setup_s = setup_s_;
   const auto t0 = std::chrono::steady_clock::now();
@@ -109,7 +109,7 @@ SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd&
     cg.setTolerance(tolerance);
     x = cg.solveWithGuess(b, x);
     report.iterations = static_cast<int>(cg.iterations());
-    report.relative_residual = cg.error() * bn / std::max(reference_norm, bn);
+    report.relative_residual = reference_norm > 0.0 ? cg.error() * bn / reference_norm : cg.error();
     rbc::ensure_numerics(cg.info() == Eigen::Success, "conjugate gradients (", to_string(settings_.method),
                          ") did not converge: relative residual ", report.relative_residual, " after ", cg.iterations(),
                          " iterations (tolerance ", settings_.relative_tolerance, ")");
@@ -120,7 +120,7 @@ SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd&
   case SpdSolverMethod::two_level_cg: run_cg(*impl_->two_level); break;
   case SpdSolverMethod::cholmod: {
     x = impl_->cholmod->solve(b);
-    report.relative_residual = bn > 0.0 ? (b - *impl_->a * x).norm() / std::max(reference_norm, bn) : 0.0;
+    report.relative_residual = reference_norm > 0.0 ? (b - *impl_->a * x).norm() / reference_norm : 0.0;
     rbc::ensure_numerics(impl_->cholmod->info() == Eigen::Success, "CHOLMOD solve failed");
     break;
   }

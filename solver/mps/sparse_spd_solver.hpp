@@ -55,8 +55,9 @@ public:
   /// x holds the initial guess on entry (CG warm start) and the solution on exit. Throws
   /// NumericalError if CG does not reach the tolerance within max_iterations.
   SpdSolveReport solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
-  /// As solve(), but stops at ||b - A x|| <= relative_tolerance * reference_norm (for several
-  /// right-hand sides measured against one common scale, e.g. both velocity components).
+  /// As solve(), but stops at ||b - A x|| <= relative_tolerance * reference_norm (e.g. the
+  /// residual of the old solution over both velocity components); the effective tolerance
+  /// relative to ||b|| is clamped to [1e-13, 0.5].
   SpdSolveReport solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double reference_norm);
 
   [[nodiscard]] const SpdSolverSettings& settings() const { return settings_; }

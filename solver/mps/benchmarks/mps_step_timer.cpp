@@ -6,6 +6,7 @@
 #include "solver/common/error.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -30,14 +31,21 @@ int main(int argc, char** argv) {
         sides.push_back(side);
       }
     }
-    std::printf("| particles | steps | dt_s | us/particle-step | neighbours | viscous assembly | viscous solve | "
+    // The machine is shared: print the load next to the numbers, and CPU time beside wall time.
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+      char load[128] = {};
+      if (std::fgets(load, sizeof load, f)) std::printf("load average at start: %s\n", load);
+      std::fclose(f);
+    }
+    std::printf("| particles | steps | dt_s | us/particle-step (wall) | (cpu) | neighbours | viscous assembly | viscous solve | "
                 "pressure assembly | pressure solve | rest | viscous it/step | pressure it/step |\n"
-                "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+                "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int side : sides) {
       ChannelFlow flow(bench::shear_channel(side));
       bench::warm_up(flow);
       StepTimings sum;
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       for (long s = 0; s < steps; ++s) {
         flow.step();
         const auto& t = flow.last_timings();
@@ -52,10 +60,11 @@ int main(int argc, char** argv) {
         sum.pressure_iterations += t.pressure_iterations;
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       const int n = flow.particles().size();
       const double per = 1e6 / (static_cast<double>(steps) * n);
-      std::printf("| %d | %ld | %.2e | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |\n", n, steps,
-                  flow.last_time_step().dt_s, wall * per, sum.neighbours_s * per, sum.viscous_assembly_s * per,
+      std::printf("| %d | %ld | %.2e | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |\n", n,
+                  steps, flow.last_time_step().dt_s, wall * per, cpu * per, sum.neighbours_s * per, sum.viscous_assembly_s * per,
                   sum.viscous_solve_s * per, sum.pressure_assembly_s * per, sum.pressure_solve_s * per,
                   (sum.number_density_s + sum.correction_s) * per, static_cast<double>(sum.viscous_iterations) / steps,
                   static_cast<double>(sum.pressure_iterations) / steps);
