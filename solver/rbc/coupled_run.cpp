@@ -60,7 +60,8 @@ SideCheck check_sides(const CoupledState& s, const Eigen::Matrix2Xd& cell, const
     const bool inner = s.particles.phase[static_cast<std::size_t>(i)] == mps::Phase::inner;
     out.inner_outside += inner && !in;
     out.plasma_inside += !inner && in;
-    out.beyond_walls += x.y() < 0 || x.y() > c.height_m;
+    // Through the wall: past the first row of wall particles (half a spacing beyond the plane).
+    out.beyond_walls += x.y() < -0.5 * c.d0_m || x.y() > c.height_m + 0.5 * c.d0_m;
   }
   return out;
 }

@@ -307,6 +307,21 @@ void CoupledStep::shift_fluid_particles(CoupledState& s) const {
   }
 }
 
+Eigen::SparseMatrix<double> CoupledStep::symmetric_system(CoupledState& s, double dt) {
+  StepDiagnostics d;
+  find_neighbours(s);
+  compute_number_density(s, d);
+  std::vector<Triplet> triplets;
+  const Eigen::Matrix2Xd force = membrane_forces(s, triplets, dt);
+  Eigen::VectorXd rhs;
+  assemble(s, force, triplets, rhs, dt);
+  Eigen::SparseMatrix<double> m(unknowns_, unknowns_);
+  m.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::VectorXd flip = Eigen::VectorXd::Ones(unknowns_);
+  flip.tail(unknowns_ - velocity_rows_).setConstant(-1.0);
+  return flip.asDiagonal() * m;
+}
+
 StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
   const auto t0 = std::chrono::steady_clock::now();
   StepDiagnostics d;

@@ -65,6 +65,10 @@ public:
 
   [[nodiscard]] int unknowns() const { return unknowns_; }
 
+  /// The symmetric (constraint rows negated) coupled matrix of the current state, for solver
+  /// experiments and tests.
+  Eigen::SparseMatrix<double> symmetric_system(CoupledState& s, double dt);
+
 private:
   void find_neighbours(const CoupledState& s);
   void compute_number_density(CoupledState& s, StepDiagnostics& d) const;

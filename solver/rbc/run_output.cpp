@@ -152,7 +152,7 @@ void RunOutput::write_snapshot(const CoupledState& s, const MembraneModel& model
     grid->GetPointData()->AddArray(phase);
     write_vtk<vtkXMLUnstructuredGridWriter>(dir_ / numbered("fluid", k, ".vtu"), grid.GetPointer());
   }
-  snapshots_.push_back({s.time_s, numbered("%s", k, "")});
+  snapshots_.push_back({s.time_s, numbered("membrane", k, ".vtp")});
   write_pvd("membrane.pvd", "membrane");
   write_pvd("fluid.pvd", "fluid");
 }

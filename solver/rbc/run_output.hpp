@@ -27,7 +27,7 @@ inline constexpr const char* angles_header =
 /// One snapshot listed in a .pvd collection.
 struct Snapshot {
   double time_s;
-  std::string file;
+  std::string file; ///< the membrane file; the fluid file has the same number
 };
 
 class RunOutput {

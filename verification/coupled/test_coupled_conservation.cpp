@@ -123,3 +123,53 @@ TEST(CoupledRestart, ContinuesBitwiseIdentically) {
   c.parameters = read_case(std::nullopt, with({"end_gamma_t=1.2", "alpha=0.5"}));
   EXPECT_THROW(run_coupled(c, sink), rbc::InputError);
 }
+
+// ---- Issue 9 at full length (label reproduction; 20-60 min each on this machine). ----
+namespace {
+/// Largest relative drift of the inner-fluid mean number density from its first measured value.
+double density_drift(const std::map<std::string, std::vector<double>>& c) {
+  const auto& m = c.at("inner_density_mean_deviation");
+  double worst = 0;
+  for (std::size_t k = 1; k < m.size(); ++k) worst = std::max(worst, std::abs((1 + m[k]) / (1 + m[1]) - 1));
+  return worst;
+}
+void print_drift_curve(const std::map<std::string, std::vector<double>>& c) {
+  // Drift curves next to the paper's assumption of a constant area (0 % drift).
+  const auto& g = c.at("gamma_t");
+  const auto& a = c.at("area_m2");
+  const auto& m = c.at("inner_density_mean_deviation");
+  const std::size_t every = std::max<std::size_t>(1, g.size() / 20);
+  std::cout << "gamma_t, area drift %, inner density drift %, (paper: area constant)\n";
+  for (std::size_t k = 1; k < g.size(); k += every)
+    std::cout << g[k] << ", " << 100 * (a[k] / a[0] - 1) << ", " << 100 * ((1 + m[k]) / (1 + m[1]) - 1) << "\n";
+}
+} // namespace
+
+TEST(CoupledConservationFull, RestStiffestFlatNaturalState50ms) {
+  const auto c = run_case("full_rest", {"natural_state=uniform", "theta0_uniform_rad=0", "wall_speed_m_s=0",
+                                        "k_b_N=2e-9", "dt_max_s=4e-5", "max_steps=1250", "output_every_gamma_t=0.01",
+                                        "checkpoint_every_gamma_t=0.01"});
+  print_drift_curve(c);
+  check_conservation(c, 0.005, 1250);
+  EXPECT_LT(density_drift(c), 0.005);
+}
+
+TEST(CoupledConservationFull, ShearFlatNaturalStateCaB05To200) {
+  const auto c = run_case("full_shear_theta0_ca0.5", {"natural_state=uniform", "theta0_uniform_rad=0", "ca_b=0.5"});
+  print_drift_curve(c);
+  check_conservation(c, 0.01, 5000);
+  const auto& perimeter = c.at("perimeter_m");
+  for (double l : perimeter) EXPECT_LT(std::abs(l / perimeter.front() - 1), 0.01);
+}
+
+TEST(CoupledConservationFull, ShearAlpha35CaB5To200) {
+  const auto c = run_case("full_shear_alpha3.5_ca5", {"alpha=3.5", "ca_b=5"});
+  print_drift_curve(c);
+  check_conservation(c, 0.01, 5000);
+}
+
+TEST(CoupledConservationFull, ShearAlpha1CaB005To200) {
+  const auto c = run_case("full_shear_alpha1_ca0.05", {"alpha=1", "ca_b=0.05"});
+  print_drift_curve(c);
+  check_conservation(c, 0.01, 5000);
+}
