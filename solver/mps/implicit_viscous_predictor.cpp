@@ -2,6 +2,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/mps/operators.hpp"
+#include "solver/mps/two_level_preconditioner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -98,6 +99,12 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
   Eigen::Matrix2Xd solution(2, m);
   if (coupled_entries_.empty()) {
     report_.coupled = false;
+    if (settings_.solver.method == SpdSolverMethod::two_level_cg) {
+      std::vector<int> aggregate;
+      const int used = spatial_aggregates(p.position_m, particle_of_unknown_,
+                                          settings_.aggregate_size_over_radius * kernel_.radius_m, aggregate);
+      solver_.set_aggregates(std::move(aggregate), used);
+    }
     solver_.set_matrix(matrix_);
     // Tolerance reference: the residual of u^k, i.e. the force imbalance the step has to
     // remove, over both components together. Relative to ||b|| instead (dominated by
@@ -124,6 +131,16 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
         for (int c = 0; c < 2; ++c) t.emplace_back(2 * r + c, 2 * static_cast<int>(it.col()) + c, it.value());
     SparseMatrixRM big(2 * m, 2 * m);
     big.setFromTriplets(t.begin(), t.end());
+    if (settings_.solver.method == SpdSolverMethod::two_level_cg) {
+      // One coarse unknown per aggregate and component (x of unknown u at 2u, y at 2u+1).
+      std::vector<int> aggregate;
+      const int used = spatial_aggregates(p.position_m, particle_of_unknown_,
+                                          settings_.aggregate_size_over_radius * kernel_.radius_m, aggregate);
+      std::vector<int> interleaved(2 * static_cast<std::size_t>(m));
+      for (int u = 0; u < m; ++u)
+        for (int c = 0; c < 2; ++c) interleaved[2 * static_cast<std::size_t>(u) + c] = 2 * aggregate[static_cast<std::size_t>(u)] + c;
+      solver_.set_aggregates(std::move(interleaved), 2 * used);
+    }
     solver_.set_matrix(big);
     Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(rhs.data(), 2 * m);
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(guess.data(), 2 * m);

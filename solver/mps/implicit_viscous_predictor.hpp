@@ -36,21 +36,26 @@
 namespace rbc::mps {
 
 struct ViscousPredictorSettings {
-  /// Jacobi-preconditioned CG, warm-started from u^k + the previous increment. The mass term
-  /// rho/dt bounds the condition number independently of N. The tolerance is relative to the
-  /// residual of u^k over both components (the force imbalance the step removes), so the
-  /// step's change is solved to 0.1 % however small the step. Measured (BENCHMARKS.md): at
-  /// 1e-3 the start-up Couette errors agree with a 1e-6 solve to 4 digits and 1,000 shear
-  /// steps give the same profile error and cross-flow noise; 1e-2 needs ~45 % fewer
-  /// iterations but leaves ~3e-4 u0 of solver error in a 1,000-step transient; 1e-1 is
-  /// visibly wrong.
-  SpdSolverSettings solver{SpdSolverMethod::jacobi_cg, 1.0e-3, 2000};
+  /// Two-level CG (Jacobi + aggregation coarse level, TwoLevelPreconditioner), warm-started
+  /// from u^k + the previous increment: 14-15 iterations per step (both components) from
+  /// 2.9k to 100k particles, where Jacobi-CG needs 31 -> 75 as the domain grows (the long
+  /// waves near the rho/dt floor of the spectrum are what a one-level preconditioner cannot
+  /// reach); CHOLMOD refactorisation every step is 10-50x slower (BENCHMARKS.md).
+  /// The tolerance is relative to the residual of u^k over both components (the force
+  /// imbalance the step removes), so the step's change is solved to 0.1 % however small the
+  /// step. Measured: at 1e-3 the start-up Couette errors agree with a 1e-6 solve to 4 digits
+  /// and 1,000 shear steps give the same profile error and cross-flow noise; 1e-2 leaves
+  /// ~3e-4 u0 of solver error in a 1,000-step transient; 1e-1 is visibly wrong.
+  SpdSolverSettings solver{SpdSolverMethod::two_level_cg, 1.0e-3, 2000};
   /// d_i is floored at this fraction of d0 in the wall extrapolation (a fluid particle on
   /// the wall plane would otherwise divide by zero).
   double wall_distance_floor_over_d0 = 0.1;
   /// Start CG from u^k + (u* - u)_{previous step} instead of u^k (same particle numbering
   /// assumed; a change in the particle count falls back to u^k).
   bool extrapolate_warm_start = true;
+  /// Aggregate edge for two_level_cg in units of the viscosity kernel radius (1.3 x 3.1 d0
+  /// = 4 d0: ~16 particles per aggregate).
+  double aggregate_size_over_radius = 1.3;
 };
 
 struct ViscousSolveReport {

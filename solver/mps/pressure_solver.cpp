@@ -2,6 +2,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/mps/operators.hpp"
+#include "solver/mps/two_level_preconditioner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -74,30 +75,8 @@ void PressureSolver::solve(Particles& p, const Eigen::Matrix2Xd& u_star, const s
   assembly_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (settings_.solver.method == SpdSolverMethod::two_level_cg) {
-    // Square bins of the current positions (edge aggregate_size_over_radius r_e).
-    const double a = settings_.aggregate_size_over_radius * kernel_.radius_m;
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector2d hi = -lo;
-    for (int u = 0; u < m; ++u) {
-      lo = lo.cwiseMin(p.position_m.col(particle[static_cast<std::size_t>(u)]));
-      hi = hi.cwiseMax(p.position_m.col(particle[static_cast<std::size_t>(u)]));
-    }
-    const int columns = static_cast<int>((hi.x() - lo.x()) / a) + 1;
-    std::vector<int> aggregate(static_cast<std::size_t>(m));
-    int count = 0;
-    for (int u = 0; u < m; ++u) {
-      const Eigen::Vector2d r = p.position_m.col(particle[static_cast<std::size_t>(u)]) - lo;
-      const int g = static_cast<int>(r.y() / a) * columns + static_cast<int>(r.x() / a);
-      aggregate[static_cast<std::size_t>(u)] = g;
-      count = std::max(count, g + 1);
-    }
-    // Drop empty aggregates (renumber densely) so the coarse matrix has no empty rows.
-    std::vector<int> dense(static_cast<std::size_t>(count), -1);
-    int used = 0;
-    for (auto& g : aggregate) {
-      if (dense[static_cast<std::size_t>(g)] < 0) dense[static_cast<std::size_t>(g)] = used++;
-      g = dense[static_cast<std::size_t>(g)];
-    }
+    std::vector<int> aggregate;
+    const int used = spatial_aggregates(p.position_m, particle, settings_.aggregate_size_over_radius * kernel_.radius_m, aggregate);
     solver_.set_aggregates(std::move(aggregate), used);
   }
   solver_.set_matrix(matrix_);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <optional>
 
 namespace rbc::mps {
@@ -127,6 +128,33 @@ SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd&
   }
   report.solve_s = seconds_since(t0);
   return report;
+}
+
+int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int>& particle_of_unknown, double edge_m,
+                       std::vector<int>& aggregate) {
+  const auto m = particle_of_unknown.size();
+  aggregate.assign(m, 0);
+  if (m == 0) return 0;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (int k : particle_of_unknown) {
+    lo = lo.cwiseMin(position_m.col(k));
+    hi = hi.cwiseMax(position_m.col(k));
+  }
+  const int columns = static_cast<int>((hi.x() - lo.x()) / edge_m) + 1;
+  int count = 0;
+  for (std::size_t u = 0; u < m; ++u) {
+    const Eigen::Vector2d r = position_m.col(particle_of_unknown[u]) - lo;
+    aggregate[u] = static_cast<int>(r.y() / edge_m) * columns + static_cast<int>(r.x() / edge_m);
+    count = std::max(count, aggregate[u] + 1);
+  }
+  std::vector<int> dense(static_cast<std::size_t>(count), -1);
+  int used = 0;
+  for (auto& g : aggregate) {
+    if (dense[static_cast<std::size_t>(g)] < 0) dense[static_cast<std::size_t>(g)] = used++;
+    g = dense[static_cast<std::size_t>(g)];
+  }
+  return used;
 }
 
 void SymmetricPairAssembler::reset(int n_unknowns) {

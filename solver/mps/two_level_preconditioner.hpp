@@ -18,6 +18,11 @@
 
 namespace rbc::mps {
 
+/// Square bins of edge `edge_m` over the given particles' current positions, renumbered densely
+/// (empty bins dropped): the aggregates of TwoLevelPreconditioner. Returns the count.
+int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int>& particle_of_unknown, double edge_m,
+                       std::vector<int>& aggregate_of_unknown);
+
 class TwoLevelPreconditioner {
 public:
   TwoLevelPreconditioner() = default;

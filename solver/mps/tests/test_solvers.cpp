@@ -124,6 +124,15 @@ TEST(ImplicitViscousPredictor, CoupledBlockPathMatchesComponentPath) {
   const Eigen::Matrix2Xd ub = b.solve(p, f);
   EXPECT_TRUE(b.last_report().coupled);
   EXPECT_LT((ua - ub).norm() / ua.norm(), 1e-9);
+  // The default solver (two-level CG) on the coupled 2n path, interleaved aggregates.
+  ViscousPredictorSettings tight;
+  tight.solver.relative_tolerance = 1e-10;
+  tight.extrapolate_warm_start = false;
+  ImplicitViscousPredictor c(KernelConstants::from_square_lattice(d0, 3.1), lattice.walls(), d0, tight);
+  c.assemble(p, s.pairs(), 4e-5);
+  c.add_coupled_block({{0, 0, 0.0}});
+  const Eigen::Matrix2Xd uc = c.solve(p, f);
+  EXPECT_LT((ua - uc).norm() / ua.norm(), 1e-8);
 }
 
 TEST(PressureSolver, NullSpaceHandledAndDivergenceRemoved) {
