@@ -35,8 +35,18 @@ add_executable(test_analysis_verification tests/test_elastic_force_transitions.c
 target_link_libraries(test_analysis_verification PRIVATE rbc_analysis GTest::gtest rbc_build_flags)
 target_compile_definitions(test_analysis_verification PRIVATE
   RBC_DATA_REF_DIR="${PROJECT_SOURCE_DIR}/data_ref")
+# What the code must get right (Eq. 7, the trend with Ca_B) is verification and runs in CI.
+# Whether our F*_Max lands in the paper's 1.17-1.33 band is a paper-vs-ours verdict of
+# Figs. 5-6: it is labelled `reproduction`, so a miss is reported as a failed verdict of the
+# full tier instead of being hidden or blocking CI (see data_ref/elastic_force.json).
 gtest_discover_tests(test_analysis_verification DISCOVERY_MODE PRE_TEST
   EXTRA_ARGS ${PROJECT_BINARY_DIR}/fixtures/shape/shape.csv
+  TEST_FILTER "-*InPapersRange"
   PROPERTIES LABELS verification TIMEOUT 60 FIXTURES_REQUIRED rbc_shape
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+gtest_discover_tests(test_analysis_verification DISCOVERY_MODE PRE_TEST
+  EXTRA_ARGS ${PROJECT_BINARY_DIR}/fixtures/shape/shape.csv
+  TEST_FILTER "*InPapersRange"
+  PROPERTIES LABELS reproduction TIMEOUT 60 FIXTURES_REQUIRED rbc_shape
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(test_analysis PRIVATE RBC_DATA_REF_DIR="${PROJECT_SOURCE_DIR}/data_ref")

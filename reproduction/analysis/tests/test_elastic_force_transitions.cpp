@@ -97,6 +97,22 @@ TEST(ElasticForceAtPaperTransitions, FStarMaxAtCaB5Alpha3p5InPapersRange) { chec
 TEST(ElasticForceAtPaperTransitions, FStarMaxAtCaB0p5Alpha0p5InPapersRange) { check_transition(transitions[1]); }
 TEST(ElasticForceAtPaperTransitions, FStarMaxAtCaB0p05Alpha0p05InPapersRange) { check_transition(transitions[2]); }
 
+// Two independent evaluations of Eq. (6) must agree: the spline-interpolated material shift and
+// the interpolation-free shift by whole particles (a difference quotient of E_B over one element).
+// 3 % covers the measured spline-choice spread (cspline vs akima: 1.4-2.9 %).
+TEST(ElasticForceAtPaperTransitions, SplineAndWholeParticleShiftsAgree) {
+  const auto shape = load_shape();
+  if (shape.r_m.cols() == 0) return;
+  for (const auto& t : transitions) {
+    const double k_B = bending_constant_from_capillary(t.ca_b, 1000.0, CapillaryMapping::paper_runs);
+    const double spline = F_star_max(shape, t.ca_b, t.alpha, CapillaryMapping::paper_runs, PeriodicKind::cspline);
+    const double nodal =
+        nodal_shift_resistance_curve(shape.r_m, shape.theta0_rad, t.alpha, k_B, fluid_force_scale()).F_star_max;
+    std::printf("F*_Max(%g, %g): spline %.5f, whole-particle %.5f\n", t.ca_b, t.alpha, spline, nodal);
+    EXPECT_NEAR(spline, nodal, 0.03 * nodal) << "Ca_B = " << t.ca_b << ", alpha = " << t.alpha;
+  }
+}
+
 TEST(ElasticForceAtPaperTransitions, FStarMaxDecreasesWithCapillaryNumber) {
   const auto shape = load_shape();
   if (shape.r_m.cols() == 0) return;
