@@ -6,13 +6,14 @@
 
 namespace rbc::shape_prep {
 
-DampedDynamicsSettings DampedDynamicsSettings::for_model(const AppendixAModel& model, double soft_mode_ratio) {
+DampedDynamicsSettings DampedDynamicsSettings::for_model(const AppendixAModel& model, double soft_mode_ratio,
+                                                         double courant) {
   constexpr double density_kg_m3 = 1.0e3; // blood plasma (Sec. II C)
   constexpr double thickness_m = 1.0;     // unit thickness h of the 2-D model
   DampedDynamicsSettings s;
   s.m_S_kg = density_kg_m3 * model.l0_m() * model.l0_m() * thickness_m;
   const double lambda_max = model.stiffness_bound_N_m();
-  s.dt_s = 0.5 / std::sqrt(lambda_max / s.m_S_kg);
+  s.dt_s = courant / std::sqrt(lambda_max / s.m_S_kg);
   s.mu_S_kg_s = 2.0 * std::sqrt(s.m_S_kg * lambda_max / soft_mode_ratio);
   return s;
 }

@@ -14,16 +14,18 @@ struct DampedDynamicsSettings {
   double dt_s = 0.0;       ///< time step
 
   /// m_S = ρ l0² h with ρ = 1.0e3 kg/m³ and h = 1 m, the mass a membrane particle carries in
-  /// the coupled model (Eq. 4 with d0 = l0). Δt = 0.5 / ω_max, ω_max² = λ_max/m_S with λ_max
-  /// the model's stiffness bound (73 k_B/l0² for the paper's case): half the explicit stability
-  /// limit of the stiffest mode. μ_S = 2 √(m_S λ_max / soft_mode_ratio) critically damps a mode
-  /// `soft_mode_ratio` times softer than the stiffest. The softest shape mode at the minimum is
-  /// ~4e4 times softer (1.6e-3 k_B/l0²), but damping that little lets the initial collapse
-  /// (area strain 43 %) overshoot and fold the membrane: for the paper's case ratios 25 … 6400
-  /// all converge to the same shape, up to where the particles sit along it (590k … 36k steps);
-  /// 25600 folds and diverges. The default
-  /// 400 keeps a factor 64 from that edge.
-  static DampedDynamicsSettings for_model(const AppendixAModel& model, double soft_mode_ratio = 400.0);
+  /// the coupled model (Eq. 4 with d0 = l0). Δt = courant / ω_max, ω_max² = λ_max/m_S with
+  /// λ_max the model's stiffness bound (73 k_B/l0² for the paper's case); courant = 1 is half
+  /// the explicit stability limit 2/ω_max of the stiffest mode. μ_S = 2 √(m_S λ_max / ratio)
+  /// critically damps a mode `ratio` times softer than the stiffest. The softest shape mode at
+  /// the minimum is ~4e4 times softer (1.6e-3 k_B/l0²), but damping that little lets the
+  /// initial collapse (area strain 43 %) overshoot and fold the membrane. Measured for the
+  /// paper's case (courant 1): ratios 400 … 12800 converge (87k … 10k steps) to the same shape,
+  /// up to where the particles sit along it; with courant 1.5 ratio 12800 folds and diverges;
+  /// for a 50 % area target, ratio 1600 already folds at courant 1 while 400 converges. The
+  /// defaults take the robust end.
+  static DampedDynamicsSettings for_model(const AppendixAModel& model, double soft_mode_ratio = 400.0,
+                                          double courant = 1.0);
 };
 
 class DampedDynamicsRelaxation {

@@ -82,18 +82,27 @@ double energy(const StretchSprings& springs, const Points& r) {
   return 0.5 * springs.k_L_N * strain.squaredNorm(); // Eq. (1)
 }
 
+// The gradients run every time step of the coupled solver and of the Appendix A relaxation;
+// they work on the raw 2xN column-major arrays (x_i at 2i, y_i at 2i+1) so that they stay
+// cheap in unoptimised sanitizer builds too.
 void add_gradient(const StretchSprings& springs, const Points& r, Points& gradient) {
   check_size(springs.l0_m.size(), r, "StretchSprings::l0_m");
+  check_size(gradient.cols(), r, "gradient");
   const Eigen::Index n = r.cols();
+  const double* x = r.data();
+  double* g = gradient.data();
   for (Eigen::Index e = 0; e < n; ++e) {
     const Eigen::Index j = (e + 1) % n;
-    const Eigen::Vector2d d = r.col(j) - r.col(e);
-    const double l = d.norm();
+    const double dx = x[2 * j] - x[2 * e];
+    const double dy = x[2 * j + 1] - x[2 * e + 1];
+    const double l = std::sqrt(dx * dx + dy * dy);
     const double l0 = springs.l0_m(e);
     // ∂E/∂l = k_L (l − l0)/l0², directed along the element.
-    const Eigen::Vector2d g = springs.k_L_N * (l - l0) / (l0 * l0) * d / l;
-    gradient.col(j) += g;
-    gradient.col(e) -= g;
+    const double c = springs.k_L_N * (l - l0) / (l0 * l0 * l);
+    g[2 * j] += c * dx;
+    g[2 * j + 1] += c * dy;
+    g[2 * e] -= c * dx;
+    g[2 * e + 1] -= c * dy;
   }
 }
 
@@ -142,19 +151,29 @@ double energy(const BendingSprings& springs, const Points& r) {
 
 void add_gradient(const BendingSprings& springs, const Points& r, Points& gradient) {
   check_size(springs.reference_angle_rad.size(), r, "BendingSprings::reference_angle_rad");
+  check_size(gradient.cols(), r, "gradient");
   const Eigen::Index n = r.cols();
-  const Eigen::VectorXd theta = turning_angles(r);
+  const double* x = r.data();
+  double* g = gradient.data();
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index prev = (i + n - 1) % n;
     const Eigen::Index next = (i + 1) % n;
-    const double t = std::tan(0.5 * (theta(i) - springs.reference_angle_rad(i)));
-    // dE/dθ = k_B/2 · tan(u) sec²(u), u = (θ − θ_ref)/2.
+    const double ax = x[2 * i] - x[2 * prev], ay = x[2 * i + 1] - x[2 * prev + 1];  // element i−1
+    const double bx = x[2 * next] - x[2 * i], by = x[2 * next + 1] - x[2 * i + 1];  // element i
+    const double theta = std::atan2(ax * by - ay * bx, ax * bx + ay * by);
+    const double t = std::tan(0.5 * (theta - springs.reference_angle_rad(i)));
+    // dE/dθ = k_B/2 · tan(u) sec²(u), u = (θ − θ_ref)/2; ∇φ(v) = (−v_y, v_x)/|v|².
     const double de_dtheta = 0.5 * springs.k_B_N * t * (1.0 + t * t);
-    const Eigen::Vector2d ga = polar_angle_gradient(r.col(i) - r.col(prev));
-    const Eigen::Vector2d gb = polar_angle_gradient(r.col(next) - r.col(i));
-    gradient.col(prev) += de_dtheta * ga;
-    gradient.col(i) -= de_dtheta * (ga + gb);
-    gradient.col(next) += de_dtheta * gb;
+    const double ca = de_dtheta / (ax * ax + ay * ay);
+    const double cb = de_dtheta / (bx * bx + by * by);
+    const double gax = -ay * ca, gay = ax * ca;
+    const double gbx = -by * cb, gby = bx * cb;
+    g[2 * prev] += gax;
+    g[2 * prev + 1] += gay;
+    g[2 * i] -= gax + gbx;
+    g[2 * i + 1] -= gay + gby;
+    g[2 * next] += gbx;
+    g[2 * next + 1] += gby;
   }
 }
 
@@ -194,8 +213,19 @@ double energy(const AreaPenalty& penalty, const Points& r) {
 }
 
 void add_gradient(const AreaPenalty& penalty, const Points& r, Points& gradient) {
+  check_size(gradient.cols(), r, "gradient");
+  const Eigen::Index n = r.cols();
   const double s0 = penalty.s0_m2;
-  gradient += penalty.k_A_N * (signed_area(r) - s0) / (s0 * s0) * signed_area_gradient(r);
+  const double c = penalty.k_A_N * (signed_area(r) - s0) / (s0 * s0);
+  const double* x = r.data();
+  double* g = gradient.data();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index prev = (i + n - 1) % n;
+    const Eigen::Index next = (i + 1) % n;
+    // ∂s/∂r_i = ((y_{i+1} − y_{i−1})/2, (x_{i−1} − x_{i+1})/2)
+    g[2 * i] += 0.5 * c * (x[2 * next + 1] - x[2 * prev + 1]);
+    g[2 * i + 1] += 0.5 * c * (x[2 * prev] - x[2 * next]);
+  }
 }
 
 Eigen::MatrixXd hessian(const AreaPenalty& penalty, const Points& r) {
