@@ -99,7 +99,7 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
   Eigen::Matrix2Xd solution(2, m);
   if (coupled_entries_.empty()) {
     report_.coupled = false;
-    if (settings_.solver.method == SpdSolverMethod::two_level_cg) {
+    if (settings_.solver.uses_aggregates()) {
       std::vector<int> aggregate;
       const int used = spatial_aggregates(p.position_m, particle_of_unknown_,
                                           settings_.aggregate_size_over_radius * kernel_.radius_m, aggregate);
@@ -131,7 +131,7 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
         for (int c = 0; c < 2; ++c) t.emplace_back(2 * r + c, 2 * static_cast<int>(it.col()) + c, it.value());
     SparseMatrixRM big(2 * m, 2 * m);
     big.setFromTriplets(t.begin(), t.end());
-    if (settings_.solver.method == SpdSolverMethod::two_level_cg) {
+    if (settings_.solver.uses_aggregates()) {
       // One coarse unknown per aggregate and component (x of unknown u at 2u, y at 2u+1).
       std::vector<int> aggregate;
       const int used = spatial_aggregates(p.position_m, particle_of_unknown_,

@@ -36,17 +36,19 @@
 namespace rbc::mps {
 
 struct ViscousPredictorSettings {
-  /// Two-level CG (Jacobi + aggregation coarse level, TwoLevelPreconditioner), warm-started
-  /// from u^k + the previous increment: 14-15 iterations per step (both components) from
-  /// 2.9k to 100k particles, where Jacobi-CG needs 31 -> 75 as the domain grows (the long
-  /// waves near the rho/dt floor of the spectrum are what a one-level preconditioner cannot
-  /// reach); CHOLMOD refactorisation every step is 10-50x slower (BENCHMARKS.md).
+  /// `automatic`: Jacobi-CG at the paper's size (~15 % cheaper there), two-level CG (Jacobi +
+  /// aggregation coarse level, TwoLevelPreconditioner) from ~8k unknowns, warm-started from
+  /// u^k + the previous increment. Two-level needs 12-15 iterations per step (both
+  /// components) from 2.9k to 100k particles, where Jacobi-CG needs 31 -> 75 as the domain
+  /// grows (the long waves near the rho/dt floor of the spectrum are what a one-level
+  /// preconditioner cannot reach); CHOLMOD refactorisation every step is far slower
+  /// (BENCHMARKS.md).
   /// The tolerance is relative to the residual of u^k over both components (the force
   /// imbalance the step removes), so the step's change is solved to 0.1 % however small the
   /// step. Measured: at 1e-3 the start-up Couette errors agree with a 1e-6 solve to 4 digits
   /// and 1,000 shear steps give the same profile error and cross-flow noise; 1e-2 leaves
   /// ~3e-4 u0 of solver error in a 1,000-step transient; 1e-1 is visibly wrong.
-  SpdSolverSettings solver{SpdSolverMethod::two_level_cg, 1.0e-3, 2000};
+  SpdSolverSettings solver{SpdSolverMethod::automatic, 1.0e-3, 2000};
   /// d_i is floored at this fraction of d0 in the wall extrapolation (a fluid particle on
   /// the wall plane would otherwise divide by zero).
   double wall_distance_floor_over_d0 = 0.1;

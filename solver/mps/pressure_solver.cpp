@@ -20,7 +20,7 @@ PressureSolver::PressureSolver(const KernelConstants& pressure_kernel, PressureS
   rbc::require(settings.relative_compressibility >= 0.0 && settings.relative_compressibility < 1.0,
                "pressure: relative_compressibility must be in [0, 1), got ", settings.relative_compressibility);
   rbc::require(settings.relative_compressibility > 0.0 || settings.solver.method == SpdSolverMethod::jacobi_cg ||
-                   settings.solver.method == SpdSolverMethod::two_level_cg,
+                   settings.solver.uses_aggregates(),
                "pressure: relative_compressibility = 0 (singular matrix) works only with CG methods, not ",
                to_string(settings.solver.method));
 }
@@ -74,7 +74,7 @@ void PressureSolver::solve(Particles& p, const Eigen::Matrix2Xd& u_star, const s
   x.array() -= x.mean();
   assembly_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  if (settings_.solver.method == SpdSolverMethod::two_level_cg) {
+  if (settings_.solver.uses_aggregates()) {
     std::vector<int> aggregate;
     const int used = spatial_aggregates(p.position_m, particle, settings_.aggregate_size_over_radius * kernel_.radius_m, aggregate);
     solver_.set_aggregates(std::move(aggregate), used);

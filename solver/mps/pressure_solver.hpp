@@ -35,13 +35,14 @@ struct PressureSolverSettings {
   double relative_compressibility = 1.0e-8;
   /// Jacobi CG warm-started from the previous pressure: relative residual 1e-6 leaves a
   /// divergence error of ~1e-6 of the source; see BENCHMARKS.md for the measured choice.
-  /// Two-level CG (Jacobi + aggregation coarse level), warm-started from the previous
-  /// pressure: its iteration count stays at ~24 from 2.9k to 100k particles where Jacobi-CG
-  /// grows with the domain side (29 -> 55 -> 108 -> 169); see BENCHMARKS.md. Relative residual
-  /// 1e-6: the MPS projection itself leaves ~1/12 of a divergence in place (its Laplacian and
-  /// gradient are not each other's adjoint), so a tighter solve buys nothing; 1e-6 is kept
-  /// because the iteration count hardly depends on it (28.6 at 1e-6, 26 at 1e-4, Jacobi-CG).
-  SpdSolverSettings solver{SpdSolverMethod::two_level_cg, 1.0e-6, 20000};
+  /// `automatic`: Jacobi-CG at the paper's size, two-level CG (Jacobi + aggregation coarse
+  /// level) from ~8k unknowns, warm-started from the previous pressure. The two-level count
+  /// stays at ~27-30 iterations from 2.9k to 100k particles where Jacobi-CG grows with the
+  /// domain side (29 -> 55 -> 108 -> 169); see BENCHMARKS.md. Relative residual 1e-6: the
+  /// iteration count hardly depends on it (28.6 at 1e-6, 26 at 1e-4 with Jacobi-CG), and the
+  /// MPS projection itself leaves ~1/12 of a divergence in place (its Laplacian and gradient
+  /// are not each other's adjoint), so it is not the accuracy bottleneck.
+  SpdSolverSettings solver{SpdSolverMethod::automatic, 1.0e-6, 20000};
   /// Aggregate edge of two_level_cg in units of the kernel radius (2 r_e = 4.2 d0 at
   /// r_e = 2.1 d0: ~18 particles per aggregate). Aggregates are bins of the current positions;
   /// any aggregation gives a valid SPD preconditioner, this one only sets its quality.

@@ -25,6 +25,7 @@ std::string to_string(SpdSolverMethod m) {
   case SpdSolverMethod::incomplete_cholesky_cg: return "incomplete_cholesky_cg";
   case SpdSolverMethod::cholmod: return "cholmod";
   case SpdSolverMethod::two_level_cg: return "two_level_cg";
+  case SpdSolverMethod::automatic: return "automatic";
   }
   return "unknown";
 }
@@ -62,7 +63,10 @@ void SparseSpdSolver::set_aggregates(std::vector<int> aggregate_of, int count) {
 void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
   const auto t0 = std::chrono::steady_clock::now();
   impl_->a = &a;
-  switch (settings_.method) {
+  active_ = settings_.method;
+  if (active_ == SpdSolverMethod::automatic)
+    active_ = a.rows() >= settings_.automatic_threshold_unknowns ? SpdSolverMethod::two_level_cg : SpdSolverMethod::jacobi_cg;
+  switch (active_) {
   case SpdSolverMethod::jacobi_cg:
     if (!impl_->jacobi) impl_->jacobi.emplace();
     impl_->jacobi->setTolerance(settings_.relative_tolerance);
@@ -91,6 +95,7 @@ void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
     impl_->cholmod->compute(impl_->column_major);
     rbc::ensure_numerics(impl_->cholmod->info() == Eigen::Success, "CHOLMOD factorisation failed (matrix not SPD?)");
     break;
+  case SpdSolverMethod::automatic: break;  // resolved above
   }
   setup_s_ = seconds_since(t0);
 }
@@ -111,11 +116,12 @@ SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd&
     x = cg.solveWithGuess(b, x);
     report.iterations = static_cast<int>(cg.iterations());
     report.relative_residual = reference_norm > 0.0 ? cg.error() * bn / reference_norm : cg.error();
-    rbc::ensure_numerics(cg.info() == Eigen::Success, "conjugate gradients (", to_string(settings_.method),
+    rbc::ensure_numerics(cg.info() == Eigen::Success, "conjugate gradients (", to_string(active_),
                          ") did not converge: relative residual ", report.relative_residual, " after ", cg.iterations(),
                          " iterations (tolerance ", settings_.relative_tolerance, ")");
   };
-  switch (settings_.method) {
+  switch (active_) {
+  case SpdSolverMethod::automatic: break;  // resolved in set_matrix
   case SpdSolverMethod::jacobi_cg: run_cg(*impl_->jacobi); break;
   case SpdSolverMethod::incomplete_cholesky_cg: run_cg(*impl_->ic); break;
   case SpdSolverMethod::two_level_cg: run_cg(*impl_->two_level); break;

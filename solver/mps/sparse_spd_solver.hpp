@@ -18,6 +18,7 @@ enum class SpdSolverMethod {
   incomplete_cholesky_cg, ///< Eigen CG, Eigen IncompleteCholesky (natural ordering)
   cholmod,                ///< CHOLMOD supernodal Cholesky (direct)
   two_level_cg,           ///< Eigen CG, Jacobi + aggregation coarse level (needs set_aggregates)
+  automatic,              ///< jacobi_cg below automatic_threshold_unknowns, two_level_cg above
 };
 
 [[nodiscard]] std::string to_string(SpdSolverMethod m);
@@ -27,6 +28,14 @@ struct SpdSolverSettings {
   /// Stop when ||b - A x|| <= relative_tolerance ||b|| (Eigen's CG criterion).
   double relative_tolerance = 1.0e-6;
   int max_iterations = 5000;
+  /// For `automatic`: measured break-even of one- and two-level CG on this machine (at 2.9k
+  /// particles Jacobi-CG is ~15 % cheaper per step, from ~10k on the two-level method wins
+  /// and keeps its iteration count flat; BENCHMARKS.md).
+  int automatic_threshold_unknowns = 8000;
+  /// Whether set_aggregates() is needed for this method.
+  [[nodiscard]] bool uses_aggregates() const {
+    return method == SpdSolverMethod::two_level_cg || method == SpdSolverMethod::automatic;
+  }
 };
 
 struct SpdSolveReport {
@@ -62,12 +71,15 @@ public:
 
   [[nodiscard]] const SpdSolverSettings& settings() const { return settings_; }
   [[nodiscard]] double last_setup_s() const { return setup_s_; }
+  /// The method actually used for the current matrix (resolves `automatic`).
+  [[nodiscard]] SpdSolverMethod active_method() const { return active_; }
 
 private:
   struct Impl;
   SpdSolverSettings settings_;
   std::unique_ptr<Impl> impl_;
   double setup_s_ = 0.0;
+  SpdSolverMethod active_ = SpdSolverMethod::jacobi_cg;
 };
 
 /// Builds a symmetric CSR matrix from a diagonal and a list of off-diagonal pair entries

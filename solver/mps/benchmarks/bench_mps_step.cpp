@@ -79,7 +79,7 @@ void BM_SolverChoice(benchmark::State& state) {
 }
 BENCHMARK(BM_SolverChoice)
     ->ArgsProduct({{0, 1}, {static_cast<long>(SpdSolverMethod::jacobi_cg), static_cast<long>(SpdSolverMethod::incomplete_cholesky_cg),
-                            static_cast<long>(SpdSolverMethod::cholmod)}})
+                            static_cast<long>(SpdSolverMethod::cholmod), static_cast<long>(SpdSolverMethod::two_level_cg)}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -124,8 +124,9 @@ TEST(ImplicitViscousPredictor, CoupledBlockPathMatchesComponentPath) {
   const Eigen::Matrix2Xd ub = b.solve(p, f);
   EXPECT_TRUE(b.last_report().coupled);
   EXPECT_LT((ua - ub).norm() / ua.norm(), 1e-9);
-  // The default solver (two-level CG) on the coupled 2n path, interleaved aggregates.
+  // Two-level CG (the default above ~8k unknowns) on the coupled 2n path, interleaved aggregates.
   ViscousPredictorSettings tight;
+  tight.solver.method = SpdSolverMethod::two_level_cg;
   tight.solver.relative_tolerance = 1e-10;
   tight.extrapolate_warm_start = false;
   ImplicitViscousPredictor c(KernelConstants::from_square_lattice(d0, 3.1), lattice.walls(), d0, tight);
@@ -152,7 +153,7 @@ TEST(PressureSolver, NullSpaceHandledAndDivergenceRemoved) {
       u_star(0, i) = 1e-3 * std::sin(2 * M_PI * x / L) * std::sin(M_PI * y / H);
     }
   const double dt = 4e-5;
-  // The default solver (two-level CG on the singular system) against CHOLMOD with the tiny
+  // Both CG methods on the singular system (epsilon = 0) against CHOLMOD with the tiny
   // compressibility shift: the same pressure up to the tolerance.
   PressureSolverSettings ps;
   ps.solver = {SpdSolverMethod::cholmod, 1e-10, 100};
@@ -160,10 +161,16 @@ TEST(PressureSolver, NullSpaceHandledAndDivergenceRemoved) {
   PressureSolverSettings iterative;
   iterative.relative_compressibility = 0.0;
   iterative.solver.relative_tolerance = 1e-10;
-  Particles q = p;
-  PressureSolver(k, iterative).solve(q, u_star, s.pairs(), dt);
+  std::vector<Particles> iterative_results;
+  for (auto m : {SpdSolverMethod::jacobi_cg, SpdSolverMethod::two_level_cg}) {
+    iterative.solver.method = m;
+    Particles q = p;
+    PressureSolver(k, iterative).solve(q, u_star, s.pairs(), dt);
+    iterative_results.push_back(q);
+  }
   solver.solve(p, u_star, s.pairs(), dt);
-  EXPECT_LT((q.pressure_Pa - p.pressure_Pa).norm() / p.pressure_Pa.norm(), 1e-6);
+  for (const auto& q : iterative_results)
+    EXPECT_LT((q.pressure_Pa - p.pressure_Pa).norm() / p.pressure_Pa.norm(), 1e-6);
   double mean = 0.0;
   int m = 0;
   for (int i = 0; i < p.size(); ++i)
