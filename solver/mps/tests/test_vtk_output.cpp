@@ -84,3 +84,36 @@ TEST(VtkOutput, VtuReadsBackAndPvdListsEverySteps) {
   EXPECT_EQ(files, 4);
   std::filesystem::remove_all(dir);
 }
+
+#include "solver/mps/channel_flow.hpp"
+
+#include <sstream>
+
+TEST(VtkOutput, ChannelFlowWritesSeriesAndLogsTimeStep) {
+  std::string leaf = "rbc_mps_flow_";
+  leaf.append(std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() / leaf;
+  std::filesystem::remove_all(dir);
+  ChannelFlowSettings s;
+  s.channel.cells_x = 12;
+  s.channel.fluid_layers = 10;
+  s.channel.top_wall_velocity_m_s = Eigen::Vector2d(1e-2, 0.0);
+  s.output_dir = dir;
+  s.output_interval_s = 1.0e-4;
+  std::ostringstream log;
+  s.log = &log;
+  s.log_every = 1;
+  ChannelFlow flow(s);
+  flow.run(3.0e-4);  // dt = 4e-5 s (Courant 1): outputs at 0, 1e-4, 2e-4 (+/- a step), 3e-4
+  vtkSmartPointer<vtkXMLDataElement> root;
+  root.TakeReference(vtkXMLUtilities::ReadElementFromFile((dir / "fluid.pvd").string().c_str()));
+  ASSERT_NE(root, nullptr);
+  vtkXMLDataElement* collection = root->FindNestedElementWithName("Collection");
+  ASSERT_NE(collection, nullptr);
+  EXPECT_EQ(collection->GetNumberOfNestedElements(), 4);
+  double last = -1.0;
+  collection->GetNestedElement(collection->GetNumberOfNestedElements() - 1)->GetScalarAttribute("timestep", last);
+  EXPECT_NEAR(last, 3.0e-4, 1e-12);
+  EXPECT_NE(log.str().find("limiting=advective"), std::string::npos) << log.str();
+  std::filesystem::remove_all(dir);
+}
