@@ -78,10 +78,10 @@ CommandOutcome run_elastic_force(const ElasticForceRequest& q) {
   const std::vector<std::string> results = {"elastic_force.csv", "elastic_force.json", "elastic_force.png"};
   require(q.ca_b > 0.0 && std::isfinite(q.ca_b), "--ca-b must be positive, got ", q.ca_b);
   require(q.alpha >= 0.0 && std::isfinite(q.alpha), "--alpha must be >= 0, got ", q.alpha);
-  prepare_output_directory(q.out_dir, results, q.force);
-
-  // 1. The fixed shape and its natural state (Eq. 5's θ0 from the shape file).
+  // 1. The fixed shape and its natural state (Eq. 5's θ0 from the shape file), read before
+  //    --out is created so that a bad shape leaves nothing behind.
   const membrane::ShapeFile shape = membrane::read_shape_file(q.shape_file);
+  prepare_output_directory(q.out_dir, results, q.force);
   // 2. k_B from Ca_B with the chosen mapping; the fluid force scale of Eq. (7).
   const double k_B = bending_constant_from_capillary(q.ca_b, q.shear_rate_1_s, q.mapping);
   const double F_Fld = fluid_force_scale(1.0e-3, q.shear_rate_1_s);
@@ -118,8 +118,8 @@ CommandOutcome run_elastic_force(const ElasticForceRequest& q) {
 
 CommandOutcome run_transition_lines(const TransitionLinesRequest& q) {
   const std::vector<std::string> results = {"transition_lines.csv", "transition_lines.json", "transition_lines.png"};
+  const membrane::ShapeFile shape = membrane::read_shape_file(q.shape_file); // before --out is created
   prepare_output_directory(q.out_dir, results, q.force);
-  const membrane::ShapeFile shape = membrane::read_shape_file(q.shape_file);
   const TransitionLines lines = transition_lines(shape.r_m, shape.theta0_rad, q.settings);
 
   std::vector<std::string> header{"ca_b"};
