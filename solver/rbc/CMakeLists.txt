@@ -5,6 +5,7 @@ add_library(rbc_coupled
   cell_measurement.cpp
   cell_placement.cpp
   neighbour_pairs.cpp
+  implicit_springs.cpp
   coupled_step.cpp
   run_output.cpp
   checkpoint.cpp
@@ -64,3 +65,5 @@ rbc_cli_failure(restart_without_checkpoint "no checkpoint.bin" ARGS ${S} --resta
 if(RBC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+rbc_add_gtest(test_rbc_implicit_springs LABEL unit SOURCES tests/test_implicit_springs.cpp LIBRARIES rbc_coupled
+  TIMEOUT 60)

@@ -84,6 +84,11 @@ std::vector<KeyInfo> make_table() {
   t.push_back(KeyInfo{"area_constraint", "-", KeyKind::boolean, &P::area_constraint, 0, 0, false, {}, {}, true,
                       "add the enclosed-area row to the velocity-pressure solve (its multiplier is the "
                       "transmural pressure)"});
+  t.push_back(KeyInfo{"spring_hessian", "-", KeyKind::text, &P::spring_hessian, 0, 0, false,
+                      {"gauss_newton", "psd_full"}, {}, true,
+                      "implicit spring stiffness: \"gauss_newton\" (the PSD Gauss-Newton parts of the stretch and "
+                      "bending Hessians; leave rigid rotation free) or \"psd_full\" (PSD-projected full Hessians; "
+                      "lock the rotation of stiff, stressed cells)"});
   t.push_back(real("stabiliser_tau_over_dt", "1", &P::stabiliser_tau_over_dt, 0.0, 10.0, false,
                    "pressure-Laplacian stabiliser tau/dt of the monolithic solve"));
   t.push_back(real("density_source_gamma", "1", &P::density_source_gamma, 0.0, 1.0, false,

@@ -39,6 +39,7 @@ struct CaseParameters {
   long refactor_every_steps = 10;        ///< upper bound of the time step (walls at rest)
   // Coupled solve (see coupled_step.hpp)
   bool area_constraint = true;
+  std::string spring_hessian = "gauss_newton"; ///< implicit spring stiffness, see implicit_springs.hpp
   double stabiliser_tau_over_dt = 0.004;
   double density_source_gamma = 0.02;
   double collision_distance_over_d0 = 0.8;

@@ -3,6 +3,7 @@
 #include "solver/common/error.hpp"
 #include "solver/membrane/polygon.hpp"
 #include "solver/membrane/spring_energy.hpp"
+#include "solver/rbc/implicit_springs.hpp"
 
 #include <unsupported/Eigen/IterativeSolvers>
 
@@ -100,8 +101,10 @@ Eigen::Matrix2Xd CoupledStep::membrane_forces(const CoupledState& s, std::vector
   // m/h = rho d0^2) that is (dt/d0^2) H u on the left.
   const int offset = velocity_index_[static_cast<std::size_t>(first_membrane_)];
   const double scale = dt / (p_.d0_m * p_.d0_m);
-  membrane::add_psd_hessian(model_.stretch, r, t, offset, scale);
-  membrane::add_psd_hessian(model_.bending, r, t, offset, scale);
+  if (p_.spring_hessian == "gauss_newton") add_stretch_gauss_newton_hessian(model_.stretch, r, t, offset, scale);
+  else membrane::add_psd_hessian(model_.stretch, r, t, offset, scale);
+  if (p_.spring_hessian == "gauss_newton") add_bending_gauss_newton_hessian(model_.bending, r, t, offset, scale);
+  else membrane::add_psd_hessian(model_.bending, r, t, offset, scale);
   return -gradient; // Eq. (3): F_i = -dW/dr_i
 }
 
