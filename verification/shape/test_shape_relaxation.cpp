@@ -37,7 +37,9 @@ void compare_with_paper(const std::string& id, double ours, double unit, const c
 }
 } // namespace
 
-TEST(AppendixAShape, DampedDynamicsReachesTheForceTolerance) {
+// Both relaxations in one test case: each case is its own process under CTest, and the
+// relaxation is the expensive part (about 1 s optimised, 15 s under the sanitizers).
+TEST(AppendixAShape, DampedDynamicsConvergesAndBfgs2FindsTheSameShape) {
   const auto& r = prepared().report;
   std::printf("damped dynamics: %ld steps, residual max|F|/(k_B/l0) = %.3e (tolerance %.1e), dt = %.3e s, "
               "m_S = %.3e kg, mu_S = %.3e kg/s\n",
@@ -45,10 +47,7 @@ TEST(AppendixAShape, DampedDynamicsReachesTheForceTolerance) {
               r.dynamics.mu_S_kg_s);
   EXPECT_TRUE(r.damped.converged) << r.damped.stop_reason;
   EXPECT_LT(r.damped.residual, r.parameters.tolerance);
-}
 
-TEST(AppendixAShape, Bfgs2FindsTheSameShape) {
-  const auto& r = prepared().report;
   std::printf("GSL bfgs2: %ld iterations, %d restarts, residual %.3e (%s)\n", r.bfgs2.steps, r.bfgs2.restarts,
               r.bfgs2.residual, r.bfgs2.stop_reason.c_str());
   std::printf("max vertex difference: %.3e l0 (after rigid alignment and a sliding shift of %.4f particles; "
@@ -61,28 +60,19 @@ TEST(AppendixAShape, Bfgs2FindsTheSameShape) {
   EXPECT_LT(r.bfgs2.residual, 1e-6);
   EXPECT_LT(r.methods.max_vertex_difference_m, 1e-3 * r.l0_m);
   EXPECT_NEAR(r.bfgs2.energy_J_m, r.damped.energy_J_m, 1e-9 * r.damped.energy_J_m);
-}
 
-TEST(AppendixAShape, IsBiconcave) {
-  const auto& m = prepared().report.metrics;
+  const auto& m = r.metrics;
   EXPECT_TRUE(m.biconcave);
   EXPECT_EQ(m.waist_crossings, 2);
   EXPECT_LT(m.concave_thickness_m, m.max_thickness_m);
 }
 
-TEST(AppendixAShape, LongitudinalLengthMatchesThePaper) {
-  compare_with_paper("shape.longitudinal_length", prepared().report.metrics.length_m, 1e-6, "um");
-}
-TEST(AppendixAShape, ConcaveThicknessMatchesThePaper) {
-  compare_with_paper("shape.concave_thickness", prepared().report.metrics.concave_thickness_m, 1e-6, "um");
-}
-TEST(AppendixAShape, Theta0RangeMatchesThePaper) {
-  compare_with_paper("shape.theta0_min", prepared().report.metrics.theta0_min_rad, M_PI, "pi");
-  compare_with_paper("shape.theta0_max", prepared().report.metrics.theta0_max_rad, M_PI, "pi");
-}
-TEST(AppendixAShape, AreaIs70PercentOfTheSwollenCell) {
-  compare_with_paper("shape.area_ratio", prepared().report.metrics.area_ratio, 1.0, "");
-}
-TEST(AppendixAShape, PerimeterEqualsTheSwollenCells) {
-  compare_with_paper("shape.perimeter_ratio", prepared().report.metrics.perimeter_ratio, 1.0, "");
+TEST(AppendixAShape, MetricsAgainstThePaper) {
+  const auto& m = prepared().report.metrics;
+  compare_with_paper("shape.longitudinal_length", m.length_m, 1e-6, "um");
+  compare_with_paper("shape.concave_thickness", m.concave_thickness_m, 1e-6, "um");
+  compare_with_paper("shape.theta0_min", m.theta0_min_rad, M_PI, "pi");
+  compare_with_paper("shape.theta0_max", m.theta0_max_rad, M_PI, "pi");
+  compare_with_paper("shape.area_ratio", m.area_ratio, 1.0, "");
+  compare_with_paper("shape.perimeter_ratio", m.perimeter_ratio, 1.0, "");
 }
