@@ -1,0 +1,258 @@
+#!/usr/bin/python3
+"""One figure of Tsubota & Wada (2010) in one tier: its data as CSV, a PNG with ours and the
+paper's values overlaid, and a verdict per reference value (data_ref/figures.json checks).
+
+Reads only files: the run directories' summary.json / repro_case.json (rbc-analyze,
+run_case.py), the Fig. 6 elastic-force JSON/CSV, the Fig. 5 transition lines and bisection
+results. Writes ROOT/TIER/figures/FIG/{FIG.csv, FIG.png, verdicts.json} and exits 1 if any
+verdict fails or has no result (a missing run is a failure, never a pass).
+"""
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import repro_common as rc  # noqa: E402
+
+
+def load_references():
+    refs = {}
+    for path in glob.glob(os.path.join(rc.DATA_REF, "*.json")):
+        doc = rc.read_json(path) or {}
+        for e in doc.get("entries", []):
+            e = dict(e)
+            e["_file"] = os.path.basename(path)
+            refs[e["id"]] = e
+    return refs
+
+
+def dig(d, dotted):
+    for part in dotted.split("."):
+        if not isinstance(d, dict) or part not in d:
+            return None
+        d = d[part]
+    return d
+
+
+def tol_of(tolerance, value):
+    if not tolerance:
+        return 0.0
+    if "abs" in tolerance:
+        return float(tolerance["abs"])
+    if "rel" in tolerance:
+        return float(tolerance["rel"]) * abs(float(value))
+    return 0.0
+
+
+class Figure:
+    def __init__(self, root, tier, fig):
+        self.root, self.tier, self.fig = root, tier, fig
+        self.manifest = rc.load_manifest()
+        self.spec = self.manifest["figures"][fig]
+        self.out = rc.figure_dir(root, tier, fig)
+        os.makedirs(self.out, exist_ok=True)
+        self.refs = load_references()
+        self.figdoc = rc.read_json(os.path.join(rc.DATA_REF, "figures.json"))
+
+    def summary(self, case):
+        d = rc.run_dir(self.root, self.tier, case)
+        return rc.read_json(os.path.join(d, "summary.json")), rc.read_json(os.path.join(d, "repro_case.json"))
+
+    def quantity(self, case, name):
+        s, _ = self.summary(case)
+        if s is None:
+            return None, "no summary.json for %s (run or analysis missing)" % case
+        v = dig(s, name)
+        if v is None:
+            return None, "%s: %s is null (motion %s: %s)" % (case, name, s.get("motion"), s.get("reason", ""))
+        return v, None
+
+    # ---- the check kinds of data_ref/figures.json ----
+    def judge(self, chk):
+        ref = self.refs.get(chk["ref"])
+        if ref is None:
+            return {"status": "fail", "detail": "reference entry %s not found in data_ref" % chk["ref"]}
+        tolerance = chk.get("quick_tolerance") if self.tier == "quick" and "quick_tolerance" in chk else ref.get("tolerance", {})
+        kind = chk["kind"]
+        r = {"tolerance": tolerance, "ref_file": ref["_file"]}
+        if kind == "class":
+            v, err = self.quantity(chk["cases"][0], "motion")
+            want = ref.get("text")
+            r.update(paper=want, ours=v)
+            if err:
+                return dict(r, status="fail", detail=err)
+            s, _ = self.summary(chk["cases"][0])
+            return dict(r, status="pass" if v == want else "fail", detail=s.get("reason", ""))
+        if kind in ("value", "range", "ratio"):
+            if kind == "ratio":
+                a, e1 = self.quantity(chk["cases"][0], chk["quantity"])
+                b, e2 = self.quantity(chk["cases"][1], chk["quantity"])
+                v, err = (a / b if a is not None and b not in (None, 0) else None), (e1 or e2)
+            else:
+                v, err = self.quantity(chk["cases"][0], chk["quantity"])
+            if "value" in ref:
+                lo = hi = float(ref["value"])
+                paper = ref["value"]
+            else:
+                lo, hi = float(ref["min"]), float(ref["max"])
+                paper = "%g-%g" % (lo, hi)
+            t = tol_of(tolerance, (lo + hi) / 2)
+            r.update(paper=paper, allowed=[lo - t, hi + t], ours=v)
+            if err or v is None:
+                return dict(r, status="fail", detail=err or "no value")
+            return dict(r, status="pass" if lo - t <= v <= hi + t else "fail")
+        if kind == "spread":
+            vals = [self.quantity(c, chk["quantity"]) for c in chk["cases"]]
+            errs = [e for _, e in vals if e]
+            if errs:
+                return dict(r, status="fail", paper="spread <= %g" % ref["max"], ours=None, detail="; ".join(errs))
+            xs = [v for v, _ in vals]
+            sp = max(xs) - min(xs)
+            return dict(r, paper="spread <= %g" % ref["max"], ours=sp, status="pass" if sp <= float(ref["max"]) else "fail")
+        if kind == "F_star":
+            ef = rc.read_json(os.path.join(rc.figure_dir(self.root, self.tier, "fig6"), chk["elastic_force"], "elastic_force.json"))
+            lo, hi = float(ref["min"]), float(ref["max"])
+            t = tol_of(tolerance, (lo + hi) / 2)
+            r.update(paper="%g-%g" % (lo, hi), allowed=[lo - t, hi + t])
+            if ef is None:
+                return dict(r, status="fail", ours=None, detail="no elastic_force.json")
+            v = ef["F_star_max"]
+            return dict(r, ours=v, status="pass" if lo - t <= v <= hi + t else "fail",
+                        detail="mapping %s, interpolation sensitivity %.3g" % (ef.get("mapping"), dig(ef, "sensitivity.relative_spread") or float("nan")))
+        if kind == "line_bracket":
+            lines = read_lines(self.root, self.tier)
+            if lines is None:
+                return dict(r, status="fail", ours=None, detail="no transition_lines.csv")
+            a17, a133 = interp_lines(lines, chk["ca_b"])
+            t = tol_of(tolerance, ref["value"])
+            r.update(paper=ref["value"], ours=[a17, a133], allowed=[a17 - t, a133 + t])
+            return dict(r, status="pass" if a17 - t <= float(ref["value"]) <= a133 + t else "fail",
+                        detail="alpha on the F*=1.17 / 1.33 lines at Ca_B = %g" % chk["ca_b"])
+        if kind == "bisection":
+            b = rc.read_json(os.path.join(self.out, "bisection_ca%g.json" % chk["ca_b"]))
+            if b is None or b.get("alpha_transition") is None:
+                return dict(r, status="fail", paper=ref["value"], ours=None, detail=(b or {}).get("reason", "no bisection result"))
+            t = tol_of(tolerance, ref["value"]) + b["bracket_half_width"]
+            v = b["alpha_transition"]
+            return dict(r, paper=ref["value"], ours=v, allowed=[ref["value"] - t, ref["value"] + t],
+                        status="pass" if abs(v - ref["value"]) <= t else "fail")
+        if kind == "bisection_trend":
+            pts = []
+            for path in glob.glob(os.path.join(self.out, "bisection_ca*.json")):
+                b = rc.read_json(path)
+                if b and b.get("alpha_transition") is not None:
+                    pts.append((b["ca_b"], b["alpha_transition"]))
+            pts.sort()
+            n = len(self.spec["bisection"]["ca_b"])
+            ok = len(pts) == n and all(p[1] < q[1] for p, q in zip(pts, pts[1:]))
+            return dict(r, paper=ref.get("text"), ours=pts, status="pass" if ok else "fail",
+                        detail="%d of %d Ca_B values bisected" % (len(pts), n))
+        if kind == "trend":
+            pts = []
+            for c in chk["cases"]:
+                s, meta = self.summary(c)
+                if s is None:
+                    return dict(r, status="fail", paper=ref.get("text"), ours=None, detail="no summary for %s" % c)
+                if s.get("motion") == chk["among"]:
+                    pts.append((meta["physical"]["Ca_B"], [dig(s, q) for q in [chk["quantity"]] + chk.get("also", [])]))
+            pts.sort()
+            ok = len(pts) >= 2 and all(all(a > b for a, b in zip(p[1], q[1])) for p, q in zip(pts, pts[1:]))
+            return dict(r, paper=ref.get("text"), ours=pts, status="pass" if ok else "fail",
+                        detail="%d cases classified %s" % (len(pts), chk["among"]))
+        return {"status": "fail", "detail": "unknown check kind " + kind}
+
+    def verdicts(self):
+        out = []
+        for chk in self.figdoc["checks"]:
+            if chk["figure"] != self.fig or self.tier not in chk["tiers"]:
+                continue
+            v = self.judge(chk)
+            v.update(id=chk["id"], ref=chk["ref"], kind=chk["kind"], cases=chk["cases"])
+            out.append(v)
+        return out
+
+    def table(self):
+        rows = []
+        for c in self.spec["runs"].get(self.tier, []):
+            s, meta = self.summary(c)
+            phys = (meta or {}).get("physical", {})
+            row = {"case": c, "Ca_B": phys.get("Ca_B"), "alpha": phys.get("alpha"),
+                   "natural_state": phys.get("natural_state"), "theta0_uniform_over_pi": phys.get("theta0_uniform_over_pi"),
+                   "reynolds": phys.get("reynolds"), "viscosity_ratio": phys.get("viscosity_ratio"),
+                   "particles_factor": phys.get("particles_factor"), "d0_m": phys.get("d0_m"),
+                   "membrane_particles": phys.get("membrane_particles"), "wall_time_s": (meta or {}).get("wall_time_s")}
+            s = s or {}
+            for k in ["motion", "gammaT_Mem", "gammaT_Mem_spread", "gammaT_LA", "gammaT_LA_spread",
+                      "Phi_OA_over_pi", "T_LA_over_T_Mem", "cycles_Mem", "membrane_sense"]:
+                row[k] = s.get(k)
+            row["Phi_LA_over_pi_paper_frame"] = dig(s, "paper_frame.Phi_LA_over_pi")
+            rows.append(row)
+        return rows
+
+
+def read_lines(root, tier):
+    path = os.path.join(rc.figure_dir(root, tier, "fig5"), "lines", "transition_lines.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return [[float(x) for x in r] for r in list(csv.reader(f))[1:]]
+
+
+def interp_lines(lines, ca):
+    """alpha on both lines at Ca_B = ca, linear in log Ca_B."""
+    x = [math.log(r[0]) for r in lines]
+    lc = math.log(ca)
+    for i in range(len(x) - 1):
+        if x[i] - 1e-12 <= lc <= x[i + 1] + 1e-12:
+            w = (lc - x[i]) / (x[i + 1] - x[i])
+            return tuple(lines[i][j] + w * (lines[i + 1][j] - lines[i][j]) for j in (1, 2))
+    raise ValueError("Ca_B %g outside the transition lines" % ca)
+
+
+def write_csv(path, rows):
+    if not rows:
+        return
+    with open(path + ".tmp", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(path + ".tmp", path)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--root", required=True)
+    p.add_argument("--tier", required=True)
+    p.add_argument("--figure", required=True)
+    p.add_argument("--no-plot", action="store_true")
+    a = p.parse_args()
+    f = Figure(a.root, a.tier, a.figure)
+    rows = f.table()
+    write_csv(os.path.join(f.out, a.figure + ".csv"), rows)
+    verdicts = f.verdicts()
+    plot_status = "skipped"
+    if not a.no_plot:
+        try:
+            import figure_plots
+            figure_plots.plot(f, rows, verdicts)
+            plot_status = "written"
+        except Exception as e:  # a plot failure is reported, it does not hide the verdicts
+            plot_status = "failed: %s" % e
+    n_fail = sum(v["status"] != "pass" for v in verdicts)
+    rc.write_json_atomically(os.path.join(f.out, "verdicts.json"),
+                             {"figure": a.figure, "tier": a.tier, "title": f.spec["title"], "rows": rows,
+                              "verdicts": verdicts, "passed": len(verdicts) - n_fail, "failed": n_fail,
+                              "plot": plot_status})
+    for v in verdicts:
+        print("%-4s %-45s paper %-14s ours %s %s" % (v["status"].upper(), v["id"], v.get("paper"),
+                                                   json.dumps(v.get("ours")), v.get("detail", "")))
+    print("%s (%s): %d verdicts, %d passed, %d failed; plot %s" % (a.figure, a.tier, len(verdicts), len(verdicts) - n_fail, n_fail, plot_status))
+    sys.exit(1 if n_fail else 0)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,114 @@
+"""Shared conventions of the figure reproductions (CTest wiring, verdicts, report, Snakefile).
+
+Tsubota & Wada, Phys. Rev. E 81, 011910 (2010). Everything here only reads the manifest
+(reproduction/cases/manifest.json) and derives paths and run settings from it, so CTest and
+Snakemake run exactly the same cases with the same executables and case files.
+
+Resolution rule (how a case is run at another particle spacing, Fig. 8 / App. D and the quick
+tier): the membrane keeps one particle per d0 (N = round(48 * 0.4 um / d0), l0 = perimeter/N),
+and the spring constants are rescaled so that the *continuum* moduli stay fixed:
+  - bending: Eq. (2) on a polygon gives E_B ~ (k_B l0 / 8) * integral of curvature^2 ds, so the
+    bending modulus is ~ k_B l0 / 4 (the k_B l0 of the printed Ca_B, App. B). Fixed B needs
+    k_B ~ 1/l0: with s = l0/l0_ref = 48/N, k_B = k_B_ref / s, i.e. rbc-run's ca_b = Ca_B * s
+    (rbc-run maps ca_b -> k_B at the reference l0).
+  - stretching: Eq. (1) gives E_L = (k_L / (2 l0)) * integral of strain^2 ds, so fixed modulus
+    needs k_L ~ l0: k_L = k_L_ref * s, hence k_L/k_B = 10 * s^2.
+  - uniform reference angle: theta0 is a turning angle per particle, ~ curvature * l0, so
+    theta0_uniform_rad * s keeps the natural curvature (2 pi/N stays 2 pi/N).
+  - time-step cap dt_max_s scales with d0 (the Courant step d0/u0 does by itself).
+"""
+import json
+import math
+import os
+import tomllib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE_ROOT = os.path.dirname(os.path.dirname(HERE))
+MANIFEST = os.path.join(SOURCE_ROOT, "reproduction", "cases", "manifest.json")
+CASES_DIR = os.path.join(SOURCE_ROOT, "reproduction", "cases")
+DATA_REF = os.path.join(SOURCE_ROOT, "data_ref")
+
+
+def load_manifest(path=MANIFEST):
+    with open(path) as f:
+        return json.load(f)
+
+
+def load_case_toml(manifest, case_id):
+    case = manifest["cases"][case_id]
+    with open(os.path.join(CASES_DIR, case["file"]), "rb") as f:
+        return tomllib.load(f)
+
+
+def tier_dir(root, tier):
+    return os.path.join(root, tier)
+
+
+def run_dir(root, tier, case_id):
+    return os.path.join(root, tier, "runs", case_id)
+
+
+def figure_dir(root, tier, figure):
+    return os.path.join(root, tier, "figures", figure)
+
+
+def shape_path(root, tier, particles):
+    return os.path.join(root, tier, "shapes", "n%d" % particles, "shape.csv")
+
+
+def resolution(manifest, tier, case_keys):
+    """d0, membrane particle count N and the scale s = l0/l0_ref for one case in one tier."""
+    ref = manifest["reference_resolution"]
+    d0_case = float(case_keys.get("d0_m", ref["d0_m"]))
+    d0 = d0_case * manifest["tiers"][tier]["resolution_scale"]
+    particles = int(round(ref["membrane_particles"] * ref["d0_m"] / d0))
+    scale = ref["membrane_particles"] / particles
+    return d0, particles, scale, d0_case
+
+
+def particles_needed(manifest, tier, case_ids):
+    return sorted({resolution(manifest, tier, load_case_toml(manifest, c))[1] for c in case_ids})
+
+
+def run_settings(manifest, tier, case_id, extra=None):
+    """The --set overrides that run case_id in tier (see the resolution rule above)."""
+    keys = dict(load_case_toml(manifest, case_id))
+    keys.update(extra or {})
+    ref = manifest["reference_resolution"]
+    d0, particles, scale, d0_case = resolution(manifest, tier, keys)
+    sets = {}
+    sets["d0_m"] = d0
+    sets["ca_b"] = float(keys.get("ca_b", 1.0)) * scale
+    sets["kl_over_kb"] = float(keys.get("kl_over_kb", ref["kl_over_kb"])) * scale * scale
+    if keys.get("natural_state", "shape") == "uniform":
+        sets["theta0_uniform_rad"] = float(keys.get("theta0_uniform_rad", 0.0)) * scale
+    sets["dt_max_s"] = float(keys.get("dt_max_s", 4e-5)) * d0 / d0_case
+    tier_case = manifest["cases"][case_id].get(tier, {})
+    if "end_gamma_t" in tier_case:
+        sets["end_gamma_t"] = tier_case["end_gamma_t"]
+    for k, v in (extra or {}).items():
+        if k not in sets:
+            sets[k] = v
+    return sets, particles, {"Ca_B": float(keys.get("ca_b", 1.0)), "alpha": float(keys.get("alpha", 1.0)),
+                             "natural_state": keys.get("natural_state", "shape"),
+                             "theta0_uniform_over_pi": float(keys.get("theta0_uniform_rad", 0.0)) / math.pi,
+                             "reynolds": float(keys.get("reynolds", 0.2)),
+                             "viscosity_ratio": float(keys.get("viscosity_ratio", 5.0)),
+                             "particles_factor": (ref["d0_m"] / d0_case) ** 2,
+                             "d0_m": d0, "membrane_particles": particles, "scale_l0": scale}
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def write_json_atomically(path, data):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(data, f, indent=1, sort_keys=True)
+        f.write("\n")
+    os.replace(tmp, path)

@@ -1,0 +1,10 @@
+# REPORT.md per tier, the last step of each tier's fixture chain: it needs every data fixture
+# of the tier and runs after the figures' verdict tests (DEPENDS: ordering only, so a failed
+# verdict does not stop the report that shows it).
+foreach(tier IN LISTS REPRO_TIERS)
+  add_test(NAME repro.${tier}.report
+    COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/make_report.py --root ${REPRO_ROOT} --tier ${tier})
+  set_tests_properties(repro.${tier}.report PROPERTIES
+    FIXTURES_REQUIRED "${REPRO_${tier}_FIXTURES}" DEPENDS "${REPRO_${tier}_VERDICT_TESTS}"
+    LABELS "${REPRO_${tier}_LABEL};report" TIMEOUT 600)
+endforeach()

@@ -1,0 +1,131 @@
+#!/usr/bin/python3
+"""REPORT.md of one tier: per figure the side-by-side table paper vs ours, the plot, the
+verdicts; then the paper's internal inconsistencies (data_ref/inconsistencies.json).
+
+Built only from files that exist (summaries, verdicts); it first refreshes each figure's
+verdicts.json with figure_verdicts.py (whose non-zero exit for a failed verdict is expected
+here and reported, not hidden). Writes ROOT/TIER/REPORT.md with the PNGs copied beside it.
+Exits 0 when the report was written: the pass/fail of the figures is their verdict tests' job.
+"""
+import argparse
+import datetime
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "figures"))
+import repro_common as rc  # noqa: E402
+
+
+def fmt(v):
+    if v is None:
+        return "—"
+    if isinstance(v, float):
+        return "%.4g" % v
+    if isinstance(v, list):
+        return "[" + ", ".join(fmt(x) for x in v) + "]"
+    if isinstance(v, tuple):
+        return "(" + ", ".join(fmt(x) for x in v) + ")"
+    return str(v)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--root", required=True)
+    p.add_argument("--tier", required=True)
+    p.add_argument("--out", help="REPORT.md path (default ROOT/TIER/REPORT.md)")
+    a = p.parse_args()
+    m = rc.load_manifest()
+    tier = m["tiers"][a.tier]
+    out = a.out or os.path.join(rc.tier_dir(a.root, a.tier), "REPORT.md")
+    out_dir = os.path.dirname(os.path.abspath(out))
+    os.makedirs(out_dir, exist_ok=True)
+    L = []
+    L.append("# Reproduction report — Tsubota & Wada, Phys. Rev. E 81, 011910 (2010)")
+    L.append("")
+    L.append("Tier **%s** (CTest label `%s`): %s. Generated %s by `reproduction/report/make_report.py` "
+             "from the files in `%s`." % (a.tier, tier["label"], tier["why"],
+                                          datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+                                          os.path.relpath(rc.tier_dir(a.root, a.tier), out_dir)))
+    L.append("")
+    L.append("Angles are compared in the paper's frame (`paper_frame` of summary.json): our walls follow the paper's "
+             "stated sense, so our cell turns counter-clockwise, the mirror image of the paper's clockwise figures; "
+             "see the inconsistencies below. Reference values, tolerances and how they were read: `data_ref/*.json` "
+             "(tolerances fixed before the results).")
+    L.append("")
+    totals = [0, 0]
+    summary_rows = []
+    body = []
+    for fig, spec in m["figures"].items():
+        fdir = rc.figure_dir(a.root, a.tier, fig)
+        cmd = [sys.executable, os.path.join(os.path.dirname(HERE), "figures", "figure_verdicts.py"),
+               "--root", a.root, "--tier", a.tier, "--figure", fig]
+        has_inputs = spec["runs"].get(a.tier) or fig in ("fig5", "fig6")
+        if has_inputs:
+            subprocess.call(cmd, stdout=subprocess.DEVNULL)
+        v = rc.read_json(os.path.join(fdir, "verdicts.json")) if has_inputs else None
+        body.append("## %s" % spec["title"])
+        body.append("")
+        if v is None:
+            body.append("Not in this tier: no case of this tier supports the figure's claims (see reproduction/cases/README.md).")
+            body.append("")
+            summary_rows.append("| %s | not in this tier | | |" % fig)
+            continue
+        totals[0] += v["passed"]
+        totals[1] += v["failed"]
+        summary_rows.append("| %s | %d | %d | %s |" % (fig, v["passed"], v["failed"], v.get("plot")))
+        png = os.path.join(fdir, fig + ".png")
+        if os.path.exists(png):
+            shutil.copyfile(png, os.path.join(out_dir, "%s_%s.png" % (a.tier, fig)))
+            body.append("![%s](%s_%s.png)" % (fig, a.tier, fig))
+            body.append("")
+        if v["rows"]:
+            body.append("Our runs (`%s/%s.csv`):" % (os.path.relpath(fdir, out_dir), fig))
+            body.append("")
+            body.append("| case | Ca_B | alpha | motion | γ̇T_Mem | γ̇T_LA | Φ_LA/π (paper frame) | Φ_OA/π | T_LA/T_Mem | cycles | wall time s |")
+            body.append("|---|---|---|---|---|---|---|---|---|---|---|")
+            for r in v["rows"]:
+                body.append("| %s | %s | %s | %s | %s ± %s | %s | %s | %s | %s | %s | %s |" % (
+                    r["case"], fmt(r["Ca_B"]), fmt(r["alpha"]), fmt(r["motion"]), fmt(r["gammaT_Mem"]),
+                    fmt(r["gammaT_Mem_spread"]), fmt(r["gammaT_LA"]), fmt(r["Phi_LA_over_pi_paper_frame"]),
+                    fmt(r["Phi_OA_over_pi"]), fmt(r["T_LA_over_T_Mem"]), fmt(r["cycles_Mem"]), fmt(r["wall_time_s"])))
+            body.append("")
+        body.append("Verdicts, paper vs ours:")
+        body.append("")
+        body.append("| verdict | check | reference (data_ref) | paper | ours | allowed | note |")
+        body.append("|---|---|---|---|---|---|---|")
+        for x in v["verdicts"]:
+            body.append("| **%s** | %s | %s | %s | %s | %s | %s |" % (
+                x["status"].upper(), x["id"], x["ref"], fmt(x.get("paper")), fmt(x.get("ours")), fmt(x.get("allowed")),
+                (x.get("detail") or "").replace("|", "/")))
+        body.append("")
+    L.append("| figure | passed | failed | plot |")
+    L.append("|---|---|---|---|")
+    L.extend(summary_rows)
+    L.append("")
+    L.append("Total: %d verdicts passed, %d failed." % tuple(totals))
+    L.append("")
+    L.extend(body)
+    inc = rc.read_json(os.path.join(rc.DATA_REF, "inconsistencies.json")) or {"entries": []}
+    L.append("## Inconsistencies in the paper found by the suite")
+    L.append("")
+    for e in inc["entries"]:
+        L.append("### %s (%s)" % (e["title"], e["where"]))
+        L.append("")
+        L.append(e["statement"])
+        L.append("")
+        L.append("*Arithmetic:* " + e["arithmetic"])
+        L.append("")
+        L.append("*Shown by:* " + ", ".join(e["shown_by"]) + ". *Suite uses:* " + e["suite_uses"])
+        L.append("")
+    with open(out + ".tmp", "w") as f:
+        f.write("\n".join(L) + "\n")
+    os.replace(out + ".tmp", out)
+    print("wrote %s: %d passed, %d failed" % (out, totals[0], totals[1]))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,23 @@
+# The Snakemake workflow, tested locally on the quick tier (label reproduction-quick):
+# a dry run of both tiers (the whole DAG resolves: every case file, shape and bisection), and a
+# real run of the cheapest figure (Fig. 6: shape + elastic force + verdict) with --cores 2.
+# It writes to its own results root so it never races the CTest fixture chains.
+find_program(RBC_SNAKEMAKE snakemake DOC "Debian's snakemake 7 (ci/install-deps)")
+set(sm_root ${PROJECT_BINARY_DIR}/reproduction-snakemake)
+set(sm_cmd ${RBC_SNAKEMAKE} -s ${CMAKE_CURRENT_SOURCE_DIR}/Snakefile --directory ${sm_root} --cores 2 --quiet)
+if(NOT RBC_SNAKEMAKE)
+  # No silent skip: the test exists and fails, naming what is missing.
+  add_test(NAME repro.quick.snakemake.available
+    COMMAND sh -c "echo 'snakemake not found at configure time: install it (ci/install-deps) and re-run cmake'; exit 1")
+  set_tests_properties(repro.quick.snakemake.available PROPERTIES LABELS reproduction-quick)
+  return()
+endif()
+foreach(tier quick full)
+  add_test(NAME repro.quick.snakemake.dry_run_${tier}
+    COMMAND ${sm_cmd} -n --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root} tier=${tier})
+  set_tests_properties(repro.quick.snakemake.dry_run_${tier} PROPERTIES LABELS "reproduction-quick;workflow" TIMEOUT 300)
+endforeach()
+add_test(NAME repro.quick.snakemake.fig6
+  COMMAND ${sm_cmd} --forceall --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root} tier=quick
+          ${sm_root}/quick/figures/fig6/verdicts.json)
+set_tests_properties(repro.quick.snakemake.fig6 PROPERTIES LABELS "reproduction-quick;workflow;fig6" TIMEOUT 600)
