@@ -1,0 +1,405 @@
+// Interrupted runs of the real rbc-run executable (issue 8), on a tiny case (10 x 8 um channel,
+// 48-particle cell, 30 steps of fixed dt):
+//  - SIGTERM / SIGINT: a checkpoint is written, the exit is clean (status 0), membrane.pvd,
+//    fluid.pvd (every file they name, opened with VTK's XML readers) and angles.csv are readable,
+//    and --restart continues to exactly the uninterrupted run's angles.csv;
+//  - kill -9 at several points (also during restarted runs): after each kill the .pvd and .csv
+//    are readable up to the last output, and the final restart reproduces the uninterrupted run
+//    byte for byte (angles.csv) and value for value (the last membrane snapshot).
+// The uninterrupted run is the ReferenceRun test, a CTest fixture of the others.
+#include <gtest/gtest.h>
+
+#include <vtkCallbackCommand.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLUnstructuredGridReader.h>
+#include <vtkXMLUtilities.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path root = RBC_RELIABILITY_DIR;
+const fs::path reference_dir = root / "reference";
+
+/// The tiny case: 25 x 20 lattice, dt fixed by dt_max_s (Courant step 4e-5 s is larger), so
+/// 30 steps of gamma_t 0.025 reach end_gamma_t = 0.75; checkpoints every 4 steps.
+std::vector<std::string> case_args(const fs::path& out) {
+  return {RBC_RUN,
+          "--shape", RBC_SHAPE,
+          "--set", "channel_length_m=1e-5",
+          "--set", "channel_height_m=8e-6",
+          "--set", "dt_max_s=1e-5",
+          "--set", "refactor_every_steps=2",
+          "--set", "checkpoint_every_gamma_t=0.1",
+          "--set", "output_every_gamma_t=0.1",
+          "--set", "end_gamma_t=0.75",
+          "--set", "progress_every_s=1000",
+          "--out", out.string()};
+}
+
+std::vector<std::string> restart_args(const fs::path& dir) {
+  auto a = case_args(dir);
+  a.push_back("--restart");
+  a.push_back(dir.string());
+  return a;
+}
+
+/// fork/exec with stdout+stderr appended to `log`.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Waits for the child; returns its wait status, or kills it and fails after `timeout_s`.
+int wait_for(pid_t pid, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ADD_FAILURE() << "rbc-run did not finish within " << timeout_s << " s";
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return status;
+}
+
+std::string describe(int status) {
+  std::ostringstream os;
+  if (WIFEXITED(status)) os << "exit code " << WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) os << "killed by signal " << WTERMSIG(status);
+  else os << "status " << status;
+  return os.str();
+}
+
+std::string read_text(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::size_t data_rows(const fs::path& angles) {
+  if (!fs::exists(angles)) return 0;
+  const std::string t = read_text(angles);
+  std::size_t lines = 0;
+  for (char c : t) lines += c == '\n';
+  return lines > 0 ? lines - 1 : 0;
+}
+
+/// Polls until `ready()` holds (the child still running), then sends `sig`. Returns false if
+/// the child ended first.
+template <typename Ready> bool signal_when(pid_t pid, int sig, Ready ready, double timeout_s = 300) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!ready()) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      ADD_FAILURE() << "rbc-run ended (" << describe(status) << ") before the signal could be sent";
+      return false;
+    }
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid, sig);
+  return true;
+}
+
+/// Turns VTK error output into a test failure flag.
+struct VtkErrorFlag {
+  bool raised = false;
+  vtkNew<vtkCallbackCommand> callback;
+  VtkErrorFlag() {
+    callback->SetClientData(this);
+    callback->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+      static_cast<VtkErrorFlag*>(self)->raised = true;
+    });
+  }
+};
+
+/// Every DataSet named by a .pvd, read with the matching VTK reader: the number of snapshots.
+template <typename Reader> std::size_t check_series(const fs::path& dir, const std::string& pvd, const char* field) {
+  const fs::path file = dir / pvd;
+  EXPECT_TRUE(fs::exists(file)) << file;
+  vtkSmartPointer<vtkXMLDataElement> root_element;
+  root_element.TakeReference(vtkXMLUtilities::ReadElementFromFile(file.c_str()));
+  EXPECT_NE(root_element, nullptr) << file << " is not readable XML";
+  if (!root_element) return 0;
+  EXPECT_STREQ(root_element->GetAttribute("type"), "Collection") << file;
+  vtkXMLDataElement* collection = root_element->FindNestedElementWithName("Collection");
+  EXPECT_NE(collection, nullptr) << file;
+  if (!collection) return 0;
+  std::size_t n = 0;
+  for (int k = 0; k < collection->GetNumberOfNestedElements(); ++k) {
+    const char* name = collection->GetNestedElement(k)->GetAttribute("file");
+    EXPECT_NE(name, nullptr) << file << " DataSet " << k;
+    if (!name) continue;
+    const fs::path data = dir / name;
+    EXPECT_TRUE(fs::exists(data)) << file << " names " << data << ", which does not exist";
+    VtkErrorFlag flag;
+    vtkNew<Reader> reader;
+    reader->AddObserver(vtkCommand::ErrorEvent, flag.callback);
+    reader->SetFileName(data.c_str());
+    reader->Update();
+    EXPECT_FALSE(flag.raised) << "VTK could not read " << data;
+    auto* out = reader->GetOutput();
+    EXPECT_GT(out->GetNumberOfPoints(), 0) << data;
+    vtkDataArray* a = out->GetPointData()->GetArray(field);
+    EXPECT_NE(a, nullptr) << data << " has no " << field;
+    if (a)
+      for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+        for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+          if (!std::isfinite(a->GetComponent(i, c))) {
+            ADD_FAILURE() << data << ": " << field << " not finite at point " << i;
+            return n;
+          }
+    ++n;
+  }
+  return n;
+}
+
+/// angles.csv: the header and complete, finite rows of 16 columns. Returns the row count.
+std::size_t check_angles(const fs::path& dir) {
+  const std::string text = read_text(dir / "angles.csv");
+  EXPECT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "angles.csv ends in a partial row";
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("t_s,gamma_t,phi_LA_rad,phi_Mem_rad,", 0), 0u) << line;
+  std::size_t rows = 0;
+  double last_gamma_t = -1;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string field;
+    int columns = 0;
+    while (std::getline(row, field, ',')) {
+      char* end = nullptr;
+      const double v = std::strtod(field.c_str(), &end);
+      EXPECT_TRUE(end != field.c_str() && *end == '\0' && std::isfinite(v)) << "row " << rows << ": '" << field << "'";
+      if (columns == 1) {
+        EXPECT_GT(v, last_gamma_t) << "gamma_t not increasing at row " << rows;
+        last_gamma_t = v;
+      }
+      ++columns;
+    }
+    EXPECT_EQ(columns, 16) << "row " << rows << ": " << line;
+    ++rows;
+  }
+  return rows;
+}
+
+/// The outputs a reader (ParaView, rbc-analyze) would open, all readable. After a kill -9 the
+/// two series may differ by the one snapshot whose membrane.pvd was rewritten but not yet its
+/// fluid.pvd (two files cannot be renamed into place at once); after a clean exit they agree.
+enum class Ending { clean, killed };
+void check_readable(const fs::path& dir, Ending ending = Ending::clean) {
+  SCOPED_TRACE(dir.string());
+  const std::size_t rows = check_angles(dir);
+  const std::size_t membranes = check_series<vtkXMLPolyDataReader>(dir, "membrane.pvd", "spring_force_N");
+  const std::size_t fluids = check_series<vtkXMLUnstructuredGridReader>(dir, "fluid.pvd", "pressure_Pa");
+  EXPECT_GE(rows, 1u);
+  EXPECT_GE(membranes, 1u);
+  if (ending == Ending::clean) {
+    EXPECT_EQ(membranes, fluids);
+  } else {
+    EXPECT_TRUE(membranes == fluids || membranes == fluids + 1) << membranes << " membrane vs " << fluids
+                                                                 << " fluid snapshots";
+    if (membranes != fluids) std::cout << "kill -9 fell between membrane.pvd and fluid.pvd\n";
+  }
+}
+
+/// Last membrane snapshot's points and spring forces, for comparing runs.
+std::vector<double> last_membrane(const fs::path& dir) {
+  vtkSmartPointer<vtkXMLDataElement> e;
+  e.TakeReference(vtkXMLUtilities::ReadElementFromFile((dir / "membrane.pvd").c_str()));
+  auto* c = e->FindNestedElementWithName("Collection");
+  const char* name = c->GetNestedElement(c->GetNumberOfNestedElements() - 1)->GetAttribute("file");
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName((dir / name).c_str());
+  reader->Update();
+  std::vector<double> v;
+  auto* poly = reader->GetOutput();
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+    double p[3];
+    poly->GetPoint(i, p);
+    v.insert(v.end(), p, p + 3);
+  }
+  vtkDataArray* f = poly->GetPointData()->GetArray("spring_force_N");
+  for (vtkIdType i = 0; f && i < f->GetNumberOfTuples(); ++i) v.push_back(f->GetComponent(i, 0));
+  return v;
+}
+
+void expect_same_as_reference(const fs::path& dir) {
+  const std::string ref = read_text(reference_dir / "angles.csv");
+  const std::string got = read_text(dir / "angles.csv");
+  ASSERT_FALSE(ref.empty()) << "no reference run (fixture reliability_reference)";
+  EXPECT_EQ(got, ref) << dir << "/angles.csv differs from the uninterrupted run";
+  EXPECT_EQ(read_text(dir / "membrane.pvd"), read_text(reference_dir / "membrane.pvd"));
+  EXPECT_EQ(read_text(dir / "fluid.pvd"), read_text(reference_dir / "fluid.pvd"));
+  EXPECT_EQ(last_membrane(dir), last_membrane(reference_dir)) << "last membrane snapshot differs";
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = root / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::size_t leftover_temporaries(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    n += e.path().filename().string().find(".tmp") != std::string::npos;
+  return n;
+}
+
+} // namespace
+
+TEST(ReferenceRun, Uninterrupted) {
+  fs::remove_all(reference_dir);
+  fs::create_directories(reference_dir);
+  const pid_t pid = spawn(case_args(reference_dir), root / "reference.log");
+  const int status = wait_for(pid, 300);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status) << "\n" << read_text(root / "reference.log");
+  EXPECT_EQ(check_angles(reference_dir), 31u); // step 0 and 30 steps
+  check_readable(reference_dir);
+}
+
+class StopSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(StopSignal, WritesCheckpointExitsCleanlyAndRestartsExactly) {
+  const int sig = GetParam();
+  const fs::path dir = fresh_dir(std::string("signal_") + std::to_string(sig));
+  const fs::path log = dir.parent_path() / (dir.filename().string() + ".log");
+  fs::remove(log);
+  const pid_t pid = spawn(case_args(dir), log);
+  ASSERT_TRUE(signal_when(pid, sig, [&] { return data_rows(dir / "angles.csv") >= 10; }));
+  const int status = wait_for(pid, 120);
+  ASSERT_TRUE(WIFEXITED(status)) << describe(status) << "\n" << read_text(log);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << read_text(log);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  const std::string run_log = read_text(dir / "run.log");
+  EXPECT_NE(run_log.find("signal " + std::to_string(sig) + ": checkpoint written"), std::string::npos) << run_log;
+  EXPECT_EQ(run_log.find("done:"), std::string::npos) << "the run was meant to be interrupted";
+  const std::size_t rows = check_angles(dir);
+  EXPECT_LT(rows, 31u);
+  check_readable(dir);
+  EXPECT_EQ(leftover_temporaries(dir), 0u);
+
+  // Continue in place to the end: the same as never having stopped.
+  const int again = wait_for(spawn(restart_args(dir), log), 300);
+  ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0) << describe(again) << "\n" << read_text(log);
+  check_readable(dir);
+  expect_same_as_reference(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(TermAndInt, StopSignal, ::testing::Values(SIGTERM, SIGINT),
+                         [](const auto& info) { return info.param == SIGTERM ? "SIGTERM" : "SIGINT"; });
+
+TEST(KillNine, OutputsReadableAfterEachKillAndRestartReproducesTheRun) {
+  const fs::path dir = fresh_dir("kill9");
+  const fs::path log = root / "kill9.log";
+  fs::remove(log);
+  // Kill the first run after its first checkpoint, then kill two restarted runs a few steps in.
+  const std::size_t kill_after_rows[] = {7, 14, 21};
+  int kills = 0;
+  for (std::size_t k = 0; k < std::size(kill_after_rows); ++k) {
+    const bool first = k == 0;
+    const std::size_t rows_at_start = data_rows(dir / "angles.csv");
+    const pid_t pid = spawn(first ? case_args(dir) : restart_args(dir), log);
+    ASSERT_TRUE(signal_when(pid, SIGKILL, [&] {
+      const std::size_t r = data_rows(dir / "angles.csv");
+      // a restart first truncates angles.csv to its checkpoint, then grows it again
+      return fs::exists(dir / "checkpoint.bin") && r >= kill_after_rows[k] && (first || r != rows_at_start);
+    })) << "kill " << k;
+    const int status = wait_for(pid, 60);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << describe(status);
+    ++kills;
+    SCOPED_TRACE("after kill -9 number " + std::to_string(kills));
+    check_readable(dir, Ending::killed);
+  }
+  std::cout << "temporary files left by the kills: " << leftover_temporaries(dir) << "\n";
+  const int status = wait_for(spawn(restart_args(dir), log), 300);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status) << "\n" << read_text(log);
+  check_readable(dir);
+  expect_same_as_reference(dir);
+}
+
+// ---- Numerical health: injected faults stop the run with a diagnostic (exit 3) and readable output ----
+struct Fault {
+  const char* name;
+  std::vector<std::string> sets;
+  const char* diagnostic;     ///< in the terminal output
+  const char* log_diagnostic; ///< in run.log
+};
+void PrintTo(const Fault& f, std::ostream* os) { *os << f.name; }
+
+class InjectedFault : public ::testing::TestWithParam<Fault> {};
+
+TEST_P(InjectedFault, StopsWithDiagnosticAndReadableOutput) {
+  const Fault& f = GetParam();
+  const fs::path dir = fresh_dir(std::string("fault_") + f.name);
+  const fs::path log = root / (std::string("fault_") + f.name + ".log");
+  fs::remove(log);
+  auto args = case_args(dir);
+  for (const auto& s : {"end_gamma_t=50", "max_steps=200"}) args.insert(args.end(), {"--set", s});
+  for (const auto& s : f.sets) args.insert(args.end(), {"--set", s});
+  const int status = wait_for(spawn(args, log), 300);
+  const std::string terminal = read_text(log);
+  ASSERT_TRUE(WIFEXITED(status)) << describe(status) << "\n" << terminal;
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "a numerical failure exits with 3\n" << terminal;
+  EXPECT_NE(terminal.find("rbc-run: numerical failure: "), std::string::npos) << terminal;
+  EXPECT_NE(terminal.find(f.diagnostic), std::string::npos) << terminal;
+  const std::string run_log = read_text(dir / "run.log");
+  EXPECT_NE(run_log.find(f.log_diagnostic), std::string::npos) << "run.log lacks the diagnostic:\n" << run_log;
+  EXPECT_EQ(run_log.find("done:"), std::string::npos);
+  check_readable(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Faults, InjectedFault,
+    ::testing::Values(
+        // k_L = 1e3 N: the coupled system is too ill-conditioned for the solve to converge.
+        Fault{"absurdly_stiff_membrane", {"k_b_N=1e-3", "kl_over_kb=1e6"}, "coupled solve: relative residual",
+              "numerical failure: coupled solve"},
+        // u0 = 10 m/s at Courant 2: particles cross the membrane within a few steps.
+        Fault{"time_step_too_large", {"wall_speed_m_s=10", "courant=2", "dt_max_s=1"},
+              "membrane or wall penetration / area loss", "stopped: "}),
+    [](const auto& info) { return std::string(info.param.name); });
