@@ -6,9 +6,11 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 namespace rbc::coupled {
 namespace {
@@ -36,6 +38,38 @@ std::string range_text(const KeyInfo& k) {
   std::ostringstream os;
   os << std::setprecision(6) << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
   return os.str();
+}
+
+/// Case files are ASCII outside comments (every key and valid value is). toml++ 3.3 reaches
+/// __builtin_unreachable (undefined behaviour) on some non-ASCII characters where it expects
+/// whitespace or a key (marzer/tomlplusplus#190, #295; found by verification/fuzz), so such
+/// bytes are refused before the text reaches it. Comments are safe and may hold any UTF-8.
+void require_ascii_outside_comments(std::string_view text, const std::string& source) {
+  // A '#' inside a multi-line string is no comment: with those, every byte must be ASCII.
+  const bool multiline_strings = text.find("\"\"\"") != std::string_view::npos ||
+                                 text.find("'''") != std::string_view::npos;
+  std::size_t line = 1, column = 0;
+  char quote = 0; // inside "..." or '...' on this line
+  bool comment = false, escaped = false;
+  for (const char ch : text) {
+    ++column;
+    if (ch == '\n') {
+      ++line, column = 0, quote = 0, comment = false, escaped = false;
+      continue;
+    }
+    if (comment && !multiline_strings) continue;
+    require(static_cast<unsigned char>(ch) < 0x80, source, ": non-ASCII byte at line ", line, ", column ", column,
+            " (case keys and values are ASCII; non-ASCII text is allowed only in # comments)");
+    if (quote) {
+      if (escaped) escaped = false;
+      else if (quote == '"' && ch == '\\') escaped = true;
+      else if (ch == quote) quote = 0;
+    } else if (ch == '"' || ch == '\'') {
+      quote = ch;
+    } else if (ch == '#') {
+      comment = true;
+    }
+  }
 }
 
 /// Assigns one TOML value to the key's member after checking type, finiteness and range.
@@ -107,6 +141,7 @@ void apply_override(const std::string& text, CaseParameters& p, std::set<std::st
   const std::string value = text.substr(eq + 1);
   const std::string where = "--set " + text;
   const KeyInfo& k = known_key(name, where);
+  require_ascii_outside_comments(value, "case key '" + k.name + "' (" + where + ")");
   toml::table parsed;
   bool parsed_ok = false;
   try {
@@ -174,6 +209,7 @@ std::string value_text(const KeyInfo& k, const CaseParameters& p) {
 
 CaseParameters read_case_text(const std::string& toml_text, const std::string& source,
                               const std::vector<std::string>& overrides) {
+  require_ascii_outside_comments(toml_text, "case file '" + source + "'");
   toml::table table;
   try {
     table = toml::parse(toml_text, source);
@@ -192,9 +228,13 @@ CaseParameters read_case(const std::optional<std::filesystem::path>& case_file,
   std::error_code ec;
   require(std::filesystem::is_regular_file(*case_file, ec), "case file '", case_file->string(),
           "' does not exist or is not a regular file");
+  std::ifstream in(*case_file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  require_ascii_outside_comments(text.str(), "case file '" + case_file->string() + "'");
   toml::table table;
   try {
-    table = toml::parse_file(case_file->string());
+    table = toml::parse(text.str(), case_file->string());
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << "case file '" << case_file->string() << "': malformed TOML at line " << e.source().begin.line
