@@ -55,6 +55,11 @@ function(rbc_refusal name exe seed expect)
   endif()
 endfunction()
 
+# ... and the guard against that toml++ bug still accepts UTF-8 in comments.
+add_test(NAME reliability_accepts_utf8_comments
+  COMMAND rbc-run ${rel_inputs}/utf8_comments.toml --shape ${rel_shape} --out ${rel_root}/utf8_comments --force)
+set_tests_properties(reliability_accepts_utf8_comments PROPERTIES LABELS unit TIMEOUT 120)
+
 # rbc-run over a good run directory with --force: the bad input must be refused before anything
 # in the directory is touched.
 set(run_over --out @OUT@ --force)
@@ -64,7 +69,10 @@ set(I ${rel_inputs})
 rbc_refusal(run_toml_unclosed_string rbc-run run "malformed TOML at line 1" ARGS ${I}/malformed_unclosed_string.toml ${S} ${run_over})
 rbc_refusal(run_toml_duplicate_key rbc-run run "malformed TOML at line 2" ARGS ${I}/malformed_duplicate_key.toml ${S} ${run_over})
 rbc_refusal(run_toml_integer_overflow rbc-run run "malformed TOML at line 1" ARGS ${I}/malformed_integer_overflow.toml ${S} ${run_over})
-rbc_refusal(run_toml_binary_file rbc-run run "malformed TOML" ARGS ${good_run}/checkpoint.bin ${S} ${run_over})
+rbc_refusal(run_toml_binary_file rbc-run run "non-ASCII byte at line 1" ARGS ${good_run}/checkpoint.bin ${S} ${run_over})
+# found by verification/fuzz: toml++ 3.3 hits __builtin_unreachable on this (marzer/tomlplusplus#295)
+rbc_refusal(run_toml_non_ascii_key rbc-run run "non-ASCII byte at line 1, column 14" ARGS ${I}/non_ascii_key.toml ${S} ${run_over})
+rbc_refusal(run_set_non_ascii_value rbc-run run "non-ASCII byte at line 1, column 2" ARGS ${S} --set "alpha=1µ" ${run_over})
 rbc_refusal(run_case_is_directory rbc-run run "is not a regular file" ARGS ${I} ${S} ${run_over})
 # -- unknown keys, with the nearest valid key
 rbc_refusal(run_unknown_key_typo rbc-run run "unknown case key 'viscosity_ration'" ARGS ${I}/unknown_key_typo.toml ${S} ${run_over})
