@@ -16,7 +16,7 @@ inline double couette_steady(double y, double H, double u_bottom, double u_top) 
 inline double couette_startup(double y, double t, double H, double U, double nu) {
   double u = U * y / H;
   for (int n = 1; n < 100000; ++n) {
-    const double decay = std::exp(-n * n * M_PI * M_PI * nu * t / (H * H));
+    const double decay = std::exp(-static_cast<double>(n) * n * M_PI * M_PI * nu * t / (H * H)); // n*n overflows int
     const double term = 2.0 * U / M_PI * ((n % 2 == 0) ? 1.0 : -1.0) / n * std::sin(n * M_PI * y / H) * decay;
     u += term;
     if (decay < 1e-16 || (t == 0.0 && n > 20000)) break;
@@ -29,7 +29,7 @@ inline double couette_startup(double y, double t, double H, double U, double nu)
 inline double poiseuille_startup(double y, double t, double H, double F, double nu) {
   double u = F / (2.0 * nu) * y * (H - y);
   for (int n = 1; n < 100001; n += 2) {
-    const double decay = std::exp(-n * n * M_PI * M_PI * nu * t / (H * H));
+    const double decay = std::exp(-static_cast<double>(n) * n * M_PI * M_PI * nu * t / (H * H)); // n*n overflows int
     u -= 4.0 * F * H * H / (nu * M_PI * M_PI * M_PI * n * n * n) * std::sin(n * M_PI * y / H) * decay;
     if (decay < 1e-16) break;
   }
