@@ -49,7 +49,7 @@ struct VectorDeleter {
 
 } // namespace
 
-Bfgs2Minimiser::Bfgs2Minimiser(const AppendixAModel& model, Bfgs2Settings settings)
+Bfgs2Minimiser::Bfgs2Minimiser(const AppendixAModel& model, const Bfgs2Settings& settings)
     : model_(model), settings_(settings) {}
 
 RelaxationResult Bfgs2Minimiser::run(const membrane::Points& start) const {

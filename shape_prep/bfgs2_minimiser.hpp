@@ -22,7 +22,7 @@ struct Bfgs2Settings {
 
 class Bfgs2Minimiser {
 public:
-  Bfgs2Minimiser(const AppendixAModel& model, Bfgs2Settings settings = {});
+  Bfgs2Minimiser(const AppendixAModel& model, const Bfgs2Settings& settings = {});
   /// Minimises from `start` until the residual is below the model's tolerance, the iteration
   /// limit, or GSL reports no further progress (then `converged` tells whether it got there).
   RelaxationResult run(const membrane::Points& start) const;

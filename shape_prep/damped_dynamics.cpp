@@ -18,7 +18,7 @@ DampedDynamicsSettings DampedDynamicsSettings::for_model(const AppendixAModel& m
   return s;
 }
 
-DampedDynamicsRelaxation::DampedDynamicsRelaxation(const AppendixAModel& model, DampedDynamicsSettings settings)
+DampedDynamicsRelaxation::DampedDynamicsRelaxation(const AppendixAModel& model, const DampedDynamicsSettings& settings)
     : model_(model), settings_(settings) {}
 
 RelaxationResult DampedDynamicsRelaxation::run(const membrane::Points& start) const {

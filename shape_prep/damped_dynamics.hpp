@@ -30,7 +30,7 @@ struct DampedDynamicsSettings {
 
 class DampedDynamicsRelaxation {
 public:
-  DampedDynamicsRelaxation(const AppendixAModel& model, DampedDynamicsSettings settings);
+  DampedDynamicsRelaxation(const AppendixAModel& model, const DampedDynamicsSettings& settings);
   /// Integrates from rest at `start` until the residual is below the model's tolerance or
   /// max_steps are taken.
   RelaxationResult run(const membrane::Points& start) const;

@@ -7,7 +7,7 @@
 
 namespace rbc::shape_prep {
 
-ShapePreparation::ShapePreparation(ShapeParameters parameters) : parameters_(parameters) { parameters_.validate(); }
+ShapePreparation::ShapePreparation(const ShapeParameters& parameters) : parameters_(parameters) { parameters_.validate(); }
 
 PreparedShape ShapePreparation::compute() const {
   const AppendixAModel model(parameters_);

@@ -16,7 +16,7 @@ struct PreparedShape {
 
 class ShapePreparation {
 public:
-  explicit ShapePreparation(ShapeParameters parameters);
+  explicit ShapePreparation(const ShapeParameters& parameters);
   /// Relaxes, cross-checks and measures; no files.
   PreparedShape compute() const;
   /// compute() and then write the three result files into `out_dir` (prepared beforehand).

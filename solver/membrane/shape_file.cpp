@@ -74,7 +74,9 @@ ShapeFile parse_shape_csv(const std::string& text, const std::string& name) {
 
   std::vector<std::string_view> lines = split(text, '\n');
   while (!lines.empty() && lines.back().empty()) lines.pop_back(); // trailing newlines
-
+  // A non-blank character was required above, so a non-empty line remains (require() throws,
+  // which cppcheck does not see).
+  // cppcheck-suppress containerOutOfBounds
   require(lines.front() == shape_csv_header, file, " line 1: header is '", std::string(lines.front()),
           "', expected '", shape_csv_header, "'");
 
