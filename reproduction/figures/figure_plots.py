@@ -122,7 +122,8 @@ def plot(f, rows, verdicts):
     else:
         return
     verdict_line = "%d pass, %d fail" % (sum(v["status"] == "pass" for v in verdicts), sum(v["status"] != "pass" for v in verdicts))
-    fig.suptitle("%s (%s tier): %s" % (f.spec["title"][:90], f.tier, verdict_line), fontsize=8)
+    import textwrap
+    fig.suptitle("\n".join(textwrap.wrap("%s (%s tier): %s" % (f.spec["title"], f.tier, verdict_line), 70)), fontsize=8)
     fig.tight_layout()
     fig.savefig(png + ".tmp.png", dpi=110)
     plt.close(fig)

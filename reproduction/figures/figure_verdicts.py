@@ -123,6 +123,21 @@ class Figure:
             v = ef["F_star_max"]
             return dict(r, ours=v, status="pass" if lo - t <= v <= hi + t else "fail",
                         detail="mapping %s, interpolation sensitivity %.3g" % (ef.get("mapping"), dig(ef, "sensitivity.relative_spread") or float("nan")))
+        if kind == "F_star_trend":
+            vals = [dig(rc.read_json(os.path.join(rc.figure_dir(self.root, self.tier, "fig6"), e, "elastic_force.json")) or {}, "F_star_max")
+                    for e in chk["elastic_force"]]
+            r.update(paper=ref.get("text"), ours=vals)
+            if None in vals:
+                return dict(r, status="fail", detail="elastic_force.json missing")
+            return dict(r, status="pass" if vals[0] < vals[1] else "fail", detail=chk["how"])
+        if kind == "line_trend":
+            lines = read_lines(self.root, self.tier)
+            if lines is None:
+                return dict(r, status="fail", ours=None, detail="no transition_lines.csv")
+            ok = all(p[0] < q[0] and p[1] < q[1] and p[2] < q[2] for p, q in zip(lines, lines[1:]))
+            r.update(paper=ref.get("text"), ours="alpha(1.17) %.3g..%.3g, alpha(1.33) %.3g..%.3g over Ca_B %.3g..%.3g" % (
+                lines[0][1], lines[-1][1], lines[0][2], lines[-1][2], lines[0][0], lines[-1][0]))
+            return dict(r, status="pass" if ok else "fail", detail=chk["how"])
         if kind == "line_bracket":
             lines = read_lines(self.root, self.tier)
             if lines is None:
@@ -242,16 +257,28 @@ def main():
             plot_status = "written"
         except Exception as e:  # a plot failure is reported, it does not hide the verdicts
             plot_status = "failed: %s" % e
+    # Known failures (data_ref/figures.json "known_failures", strict): a verdict listed there for
+    # this tier still shows FAIL everywhere; the test fails on any other failure, and also when a
+    # known failure starts to pass (so the list cannot go stale).
+    known = {k["id"]: k for k in f.figdoc.get("known_failures", []) if k["tier"] == a.tier}
+    for v in verdicts:
+        if v["id"] in known:
+            v["known_failure"] = known[v["id"]]["evidence"]
+            if v["status"] == "pass":
+                v["status"] = "unexpected-pass"
     n_fail = sum(v["status"] != "pass" for v in verdicts)
+    n_gate = sum(v["status"] != "pass" and "known_failure" not in v or v["status"] == "unexpected-pass" for v in verdicts)
     rc.write_json_atomically(os.path.join(f.out, "verdicts.json"),
                              {"figure": a.figure, "tier": a.tier, "title": f.spec["title"], "rows": rows,
                               "verdicts": verdicts, "passed": len(verdicts) - n_fail, "failed": n_fail,
+                             "failed_not_known": n_gate,
                               "plot": plot_status})
     for v in verdicts:
-        print("%-4s %-45s paper %-14s ours %s %s" % (v["status"].upper(), v["id"], v.get("paper"),
+        print("%-4s %-45s paper %-14s ours %s %s" % (v["status"].upper() + (" (known)" if "known_failure" in v else ""), v["id"], v.get("paper"),
                                                    json.dumps(v.get("ours")), v.get("detail", "")))
-    print("%s (%s): %d verdicts, %d passed, %d failed; plot %s" % (a.figure, a.tier, len(verdicts), len(verdicts) - n_fail, n_fail, plot_status))
-    sys.exit(1 if n_fail else 0)
+    print("%s (%s): %d verdicts, %d passed, %d failed (%d of them listed as known failures); plot %s" % (
+        a.figure, a.tier, len(verdicts), len(verdicts) - n_fail, n_fail, n_fail - n_gate, plot_status))
+    sys.exit(1 if n_gate else 0)
 
 
 if __name__ == "__main__":

@@ -99,8 +99,8 @@ def main():
         body.append("|---|---|---|---|---|---|---|")
         for x in v["verdicts"]:
             body.append("| **%s** | %s | %s | %s | %s | %s | %s |" % (
-                x["status"].upper(), x["id"], x["ref"], fmt(x.get("paper")), fmt(x.get("ours")), fmt(x.get("allowed")),
-                (x.get("detail") or "").replace("|", "/")))
+                x["status"].upper() + (" (known)" if "known_failure" in x else ""), x["id"], x["ref"], fmt(x.get("paper")), fmt(x.get("ours")), fmt(x.get("allowed")),
+                ((x.get("detail") or "") + ("; known failure: " + x["known_failure"] if "known_failure" in x else "")).replace("|", "/")))
         body.append("")
     L.append("| figure | passed | failed | plot |")
     L.append("|---|---|---|---|")

@@ -18,6 +18,6 @@ foreach(tier quick full)
   set_tests_properties(repro.quick.snakemake.dry_run_${tier} PROPERTIES LABELS "reproduction-quick;workflow" TIMEOUT 300)
 endforeach()
 add_test(NAME repro.quick.snakemake.fig6
-  COMMAND ${sm_cmd} --forceall --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root} tier=quick
-          ${sm_root}/quick/figures/fig6/verdicts.json)
+  COMMAND ${sm_cmd} --forceall ${sm_root}/quick/figures/fig6/verdicts.json
+          --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root} tier=quick)
 set_tests_properties(repro.quick.snakemake.fig6 PROPERTIES LABELS "reproduction-quick;workflow;fig6" TIMEOUT 600)
