@@ -262,24 +262,29 @@ void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& r
 
 int CoupledStep::apply_collisions(CoupledState& s) const {
   // Koshizuka-type collision model: pairs closer than c d0 that approach each other lose
-  // (1 + e)/2 of their approach velocity each (equal masses), a wall partner none.
+  // (1 + e)/2 of their approach velocity each (equal masses). Membrane particles count as
+  // walls here: only the fluid partner's velocity changes, so the membrane velocities stay
+  // those of the coupled solve and the enclosed-area row it satisfied still holds (a symmetric
+  // collision moved membrane particles after the solve and cost up to 0.17 % of area per
+  // run in tests). Membrane-membrane pairs are left to the springs.
   if (p_.collision_distance_over_d0 <= 0) return 0;
   auto& P = s.particles;
   const double limit = p_.collision_distance_over_d0 * p_.d0_m, e = p_.collision_restitution;
+  auto fluid = [&](int i) { return P.type[static_cast<std::size_t>(i)] == ParticleType::fluid; };
   int count = 0;
   for (const auto& q : pairs_) {
     if (q.distance_m >= limit) continue;
-    const bool mi = mobile(P.type[static_cast<std::size_t>(q.i)]), mj = mobile(P.type[static_cast<std::size_t>(q.j)]);
-    if (!mi && !mj) continue;
+    const bool fi = fluid(q.i), fj = fluid(q.j);
+    if (!fi && !fj) continue;
     const Eigen::Vector2d n = q.r_ij_m / q.distance_m;
     const double approach = (P.velocity_m_s.col(q.j) - P.velocity_m_s.col(q.i)).dot(n);
     if (approach >= 0) continue;
     ++count;
-    if (mi && mj) {
+    if (fi && fj) {
       const double dv = 0.5 * (1 + e) * approach;
       P.velocity_m_s.col(q.i) += dv * n;
       P.velocity_m_s.col(q.j) -= dv * n;
-    } else if (mi) {
+    } else if (fi) {
       P.velocity_m_s.col(q.i) += (1 + e) * approach * n;
     } else {
       P.velocity_m_s.col(q.j) -= (1 + e) * approach * n;
