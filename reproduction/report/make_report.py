@@ -37,6 +37,7 @@ def main():
     p.add_argument("--root", required=True)
     p.add_argument("--tier", required=True)
     p.add_argument("--out", help="REPORT.md path (default ROOT/TIER/REPORT.md)")
+    p.add_argument("--note", help="a paragraph put under the title (e.g. how much of the tier was run)")
     a = p.parse_args()
     m = rc.load_manifest()
     tier = m["tiers"][a.tier]
@@ -49,7 +50,14 @@ def main():
     L.append("Tier **%s** (CTest label `%s`): %s. Generated %s by `reproduction/report/make_report.py` "
              "from the files in `%s`." % (a.tier, tier["label"], tier["why"],
                                           datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-                                          os.path.relpath(rc.tier_dir(a.root, a.tier), out_dir)))
+                                          rc.tier_dir(a.root, a.tier)))
+    L.append("")
+    if a.note:
+        L.append("**Note:** " + a.note)
+        L.append("")
+    runs = [c for f in m["figures"].values() for c in f["runs"].get(a.tier, [])]
+    done = sorted({c for c in runs if os.path.exists(os.path.join(rc.run_dir(a.root, a.tier, c), "summary.json"))})
+    L.append("Runs with a summary: %d of the tier's %d cases%s." % (len(done), len(set(runs)), (" (" + ", ".join(done) + ")") if done else ""))
     L.append("")
     L.append("Angles are compared in the paper's frame (`paper_frame` of summary.json): our walls follow the paper's "
              "stated sense, so our cell turns counter-clockwise, the mirror image of the paper's clockwise figures; "
@@ -83,7 +91,7 @@ def main():
             body.append("![%s](%s_%s.png)" % (fig, a.tier, fig))
             body.append("")
         if v["rows"]:
-            body.append("Our runs (`%s/%s.csv`):" % (os.path.relpath(fdir, out_dir), fig))
+            body.append("Our runs (`%s/%s.csv`):" % (os.path.relpath(fdir, rc.tier_dir(a.root, a.tier)), fig))
             body.append("")
             body.append("| case | Ca_B | alpha | motion | γ̇T_Mem | γ̇T_LA | Φ_LA/π (paper frame) | Φ_OA/π | T_LA/T_Mem | cycles | wall time s |")
             body.append("|---|---|---|---|---|---|---|---|---|---|---|")
