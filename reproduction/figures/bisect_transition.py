@@ -23,6 +23,8 @@ def classify(a, tier, base_id, ca_b, alpha, analyze_args):
     run = os.path.join(rc.figure_dir(a.root, tier, "fig5"), "runs", "ca%g_alpha%.6g" % (ca_b, alpha))
     cmd = [sys.executable, os.path.join(rc.HERE, "run_case.py"), "--root", a.root, "--bin-dir", a.bin_dir,
            "--tier", tier, "--case", base_id, "--out", run, "--set", "ca_b=%r" % ca_b, "--set", "alpha=%r" % alpha]
+    for kv in a.set:
+        cmd += ["--set", kv]
     if subprocess.call(cmd) != 0:
         return "error", run
     if subprocess.call([os.path.join(a.bin_dir, "rbc-analyze"), run] + analyze_args) != 0:
@@ -38,6 +40,7 @@ def main():
     p.add_argument("--bin-dir", required=True)
     p.add_argument("--tier", required=True)
     p.add_argument("--ca-b", type=float, required=True)
+    p.add_argument("--set", action="append", default=[], help="extra key=value for every run (e.g. a short end_gamma_t for a smoke test)")
     a = p.parse_args()
     m = rc.load_manifest()
     spec = m["figures"]["fig5"]["bisection"]
