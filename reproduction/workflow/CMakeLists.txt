@@ -4,7 +4,8 @@
 # It writes to its own results root so it never races the CTest fixture chains.
 find_program(RBC_SNAKEMAKE snakemake DOC "Debian's snakemake 7 (ci/install-deps)")
 set(sm_root ${PROJECT_BINARY_DIR}/reproduction-snakemake)
-set(sm_cmd ${RBC_SNAKEMAKE} -s ${CMAKE_CURRENT_SOURCE_DIR}/Snakefile --directory ${sm_root} --cores 2 --quiet)
+# Each test has its own working directory (.snakemake lock), so ctest -j2 can run them together.
+set(sm_cmd ${RBC_SNAKEMAKE} -s ${CMAKE_CURRENT_SOURCE_DIR}/Snakefile --cores 2 --quiet)
 if(NOT RBC_SNAKEMAKE)
   # No silent skip: the test exists and fails, naming what is missing.
   add_test(NAME repro.quick.snakemake.available
@@ -14,10 +15,11 @@ if(NOT RBC_SNAKEMAKE)
 endif()
 foreach(tier quick full)
   add_test(NAME repro.quick.snakemake.dry_run_${tier}
-    COMMAND ${sm_cmd} -n --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root} tier=${tier})
+    COMMAND ${sm_cmd} -n --directory ${sm_root}-dry-${tier}
+            --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root}-dry-${tier} tier=${tier})
   set_tests_properties(repro.quick.snakemake.dry_run_${tier} PROPERTIES LABELS "reproduction-quick;workflow" TIMEOUT 300)
 endforeach()
 add_test(NAME repro.quick.snakemake.fig6
-  COMMAND ${sm_cmd} --forceall ${sm_root}/quick/figures/fig6/verdicts.json
+  COMMAND ${sm_cmd} --directory ${sm_root} --forceall ${sm_root}/quick/figures/fig6/verdicts.json
           --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root} tier=quick)
 set_tests_properties(repro.quick.snakemake.fig6 PROPERTIES LABELS "reproduction-quick;workflow;fig6" TIMEOUT 600)
