@@ -80,7 +80,7 @@ rbc_refusal(run_unknown_key_nearest rbc-run run "did you mean 'viscosity_ratio'"
 rbc_refusal(run_unknown_table rbc-run run "unknown case key 'membrane'" ARGS ${I}/unknown_key_table.toml ${S} ${run_over})
 rbc_refusal(run_set_without_value rbc-run run "--set 'mu_out_Pa_s': expected key=value" ARGS ${S} --set mu_out_Pa_s ${run_over})
 # -- wrong types
-rbc_refusal(run_type_string_for_number rbc-run run "case key 'd0_m'" ARGS ${I}/type_string_for_number.toml ${S} ${run_over})
+rbc_refusal(run_type_string_for_number rbc-run run "case key 'd0_m' (case file" ARGS ${I}/type_string_for_number.toml ${S} ${run_over})
 rbc_refusal(run_type_float_for_integer rbc-run run "expected an integer, got number 4.5" ARGS ${I}/type_float_for_integer.toml ${S} ${run_over})
 rbc_refusal(run_type_integer_for_boolean rbc-run run "expected true or false, got integer 1" ARGS ${I}/type_integer_for_boolean.toml ${S} ${run_over})
 rbc_refusal(run_type_array_for_number rbc-run run "got an array" ARGS ${I}/type_array_for_number.toml ${S} ${run_over})
@@ -88,14 +88,14 @@ rbc_refusal(run_type_date_for_number rbc-run run "got a date/time" ARGS ${I}/typ
 rbc_refusal(run_type_number_for_text rbc-run run "expected a string, got integer 1" ARGS ${I}/type_number_for_text.toml ${S} ${run_over})
 rbc_refusal(run_set_word_for_integer rbc-run run "value 'many' is not a valid number" ARGS ${S} --set wall_layers=many ${run_over})
 # -- out of range and non-finite
-rbc_refusal(run_d0_zero rbc-run run "'d0_m' (case file" ARGS ${I}/range_d0_zero.toml ${S} ${run_over})
+rbc_refusal(run_d0_zero rbc-run run "value 0 is out of range (0, 0.01] [m]" ARGS ${I}/range_d0_zero.toml ${S} ${run_over})
 rbc_refusal(run_mu_negative rbc-run run "value -0.001 is out of range" ARGS ${I}/range_mu_negative.toml ${S} ${run_over})
 rbc_refusal(run_alpha_negative rbc-run run "'alpha' (case file" ARGS ${I}/range_alpha_negative.toml ${S} ${run_over})
 rbc_refusal(run_ca_b_negative rbc-run run "'ca_b' (case file" ARGS ${I}/range_ca_b_negative.toml ${S} ${run_over})
 rbc_refusal(run_end_negative rbc-run run "'end_gamma_t' (case file" ARGS ${I}/range_end_negative.toml ${S} ${run_over})
 rbc_refusal(run_ca_b_inf rbc-run run "'ca_b' (case file" ARGS ${I}/nonfinite_ca_b_inf.toml ${S} ${run_over})
 rbc_refusal(run_d0_nan rbc-run run "value nan is not finite" ARGS ${I}/nonfinite_d0_nan.toml ${S} ${run_over})
-rbc_refusal(run_alpha_overflow rbc-run run "alpha" ARGS ${I}/nonfinite_alpha_overflow.toml ${S} ${run_over})
+rbc_refusal(run_alpha_overflow rbc-run run "'1e400' could not be interpreted as a value" ARGS ${I}/nonfinite_alpha_overflow.toml ${S} ${run_over})
 rbc_refusal(run_set_end_minus_inf rbc-run run "'end_gamma_t' (--set end_gamma_t=-inf): value -inf is not finite" ARGS ${S} --set end_gamma_t=-inf ${run_over})
 rbc_refusal(run_d0_not_dividing_channel rbc-run run "must be a whole multiple" ARGS ${S} --set d0_m=3e-7 ${run_over})
 # -- shape files
@@ -150,9 +150,9 @@ rbc_refusal(analyze_shape_micrometres rbc-analyze force "micrometre values in a 
 rbc_refusal(analyze_shape_bad_new_out rbc-analyze none "is not finite (NaN or Inf)" ARGS ${ef} --shape ${I}/shape_nan.csv --out @OUT@)
 rbc_refusal(analyze_transition_lines_bad_new_out rbc-analyze none "a closed membrane needs at least 3" ARGS transition-lines --shape ${I}/shape_two_points.csv --no-plots --out @OUT@)
 rbc_refusal(analyze_ca_b_zero rbc-analyze force "--ca-b must be positive, got 0" ARGS elastic-force --shape ${rel_shape} --ca-b 0 --alpha 1 --out @OUT@ --force)
-rbc_refusal(analyze_ca_b_nan rbc-analyze force "--ca-b" ARGS elastic-force --shape ${rel_shape} --ca-b nan --alpha 1 --out @OUT@ --force)
+rbc_refusal(analyze_ca_b_nan rbc-analyze force "--ca-b must be positive, got nan" ARGS elastic-force --shape ${rel_shape} --ca-b nan --alpha 1 --out @OUT@ --force)
 rbc_refusal(analyze_alpha_negative rbc-analyze force "--alpha must be >= 0, got -1" ARGS elastic-force --shape ${rel_shape} --ca-b 1 --alpha -1 --out @OUT@ --force)
-rbc_refusal(analyze_mapping_unknown rbc-analyze force "--mapping" ARGS elastic-force --shape ${rel_shape} --ca-b 1 --alpha 1 --mapping paper --out @OUT@ --force)
+rbc_refusal(analyze_mapping_unknown rbc-analyze force "--mapping: unknown Ca_B mapping 'paper'" ARGS elastic-force --shape ${rel_shape} --ca-b 1 --alpha 1 --mapping paper --out @OUT@ --force)
 rbc_refusal(analyze_existing_results rbc-analyze force "already holds results; pass --force" ARGS ${ef} --shape ${rel_shape} --out @OUT@)
 rbc_refusal(analyze_out_under_regular_file rbc-analyze force "cannot create directory" ARGS ${ef} --shape ${rel_shape} --out @OUT@/elastic_force.csv/again)
 

@@ -399,7 +399,9 @@ INSTANTIATE_TEST_SUITE_P(
         // k_L = 1e3 N: the coupled system is too ill-conditioned for the solve to converge.
         Fault{"absurdly_stiff_membrane", {"k_b_N=1e-3", "kl_over_kb=1e6"}, "coupled solve: relative residual",
               "numerical failure: coupled solve"},
-        // u0 = 10 m/s at Courant 2: particles cross the membrane within a few steps.
-        Fault{"time_step_too_large", {"wall_speed_m_s=10", "courant=2", "dt_max_s=1"},
+        // A membrane without elasticity (k_L/k_B = 1e-6, Ca_B = 1e6) in fast shear at Courant 2:
+        // its particles drift apart and fluid crosses it within a few tens of steps.
+        Fault{"membrane_without_elasticity",
+              {"kl_over_kb=1e-6", "ca_b=1e6", "wall_speed_m_s=1", "courant=2", "dt_max_s=1"},
               "membrane or wall penetration / area loss", "stopped: "}),
     [](const auto& info) { return std::string(info.param.name); });
