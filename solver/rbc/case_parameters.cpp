@@ -101,6 +101,11 @@ std::vector<KeyInfo> make_table() {
                    "particle-shifting strength beta for fluid particles (0 = off)"));
   t.push_back(real("shifting_cap_over_d0", "1", &P::shifting_cap_over_d0, 0.0, 0.5, false,
                    "largest shift per step / d0"));
+  t.push_back(KeyInfo{"shifting_sees_membrane", "-", KeyKind::boolean, &P::shifting_sees_membrane, 0, 0, false, {},
+                      {}, true,
+                      "whether membrane particles count as neighbours in the shifting sum. true keeps fluid off "
+                      "the membrane (false let 2 inner particles out by gamma_t = 2.1 at Ca_B = 0.05), but it "
+                      "also retards the rotation of a stiff cell"});
   // Run control
   t.push_back(real("end_gamma_t", "1", &P::end_gamma_t, 0.0, 1e7, true, "end of the run in shear strain gamma*t",
                    false));

@@ -46,6 +46,7 @@ struct CaseParameters {
   double collision_restitution = 0.2;
   double shifting_beta = 0.1;
   double shifting_cap_over_d0 = 0.05;
+  bool shifting_sees_membrane = true;
   // Run control and output
   double end_gamma_t = 200.0;
   double output_every_gamma_t = 1.0;

@@ -302,6 +302,9 @@ void CoupledStep::shift_fluid_particles(CoupledState& s) const {
   for (const auto& q : pairs_) {
     const double w = pressure_.weight(q.distance_m);
     if (w <= 0) continue;
+    if (!p_.shifting_sees_membrane && (P.type[static_cast<std::size_t>(q.i)] == ParticleType::membrane ||
+                                       P.type[static_cast<std::size_t>(q.j)] == ParticleType::membrane))
+      continue;
     const Eigen::Vector2d e = q.r_ij_m / q.distance_m;
     shift.col(q.i) -= w / pressure_.n0 * e;
     shift.col(q.j) += w / pressure_.n0 * e;
