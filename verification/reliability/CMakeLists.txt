@@ -80,7 +80,7 @@ rbc_refusal(run_unknown_key_nearest rbc-run run "did you mean 'viscosity_ratio'"
 rbc_refusal(run_unknown_table rbc-run run "unknown case key 'membrane'" ARGS ${I}/unknown_key_table.toml ${S} ${run_over})
 rbc_refusal(run_set_without_value rbc-run run "--set 'mu_out_Pa_s': expected key=value" ARGS ${S} --set mu_out_Pa_s ${run_over})
 # -- wrong types
-rbc_refusal(run_type_string_for_number rbc-run run "case key 'd0_m' (case file" ARGS ${I}/type_string_for_number.toml ${S} ${run_over})
+rbc_refusal(run_type_string_for_number rbc-run run "'d0_m' (case file ${I}/type_string_for_number.toml): expected a number [m], got string" ARGS ${I}/type_string_for_number.toml ${S} ${run_over})
 rbc_refusal(run_type_float_for_integer rbc-run run "expected an integer, got number 4.5" ARGS ${I}/type_float_for_integer.toml ${S} ${run_over})
 rbc_refusal(run_type_integer_for_boolean rbc-run run "expected true or false, got integer 1" ARGS ${I}/type_integer_for_boolean.toml ${S} ${run_over})
 rbc_refusal(run_type_array_for_number rbc-run run "got an array" ARGS ${I}/type_array_for_number.toml ${S} ${run_over})
