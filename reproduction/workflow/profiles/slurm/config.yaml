@@ -4,7 +4,7 @@
 # Requirements: the build folder and the source tree visible on the compute nodes at the same paths,
 # /usr/bin/python3 with numpy+matplotlib+vtk there, and a shared results root (ROOT).
 # Each rbc-run case is one single-node job; a full-tier case (d0 = 0.4 um, gamma_t = 200) takes
-# about 50 min on one core of a 2-core desktop (see reproduction/cases/README.md), the 4x-particle
+# about 42 min on one core of a 2-core desktop (see reproduction/cases/README.md), the 4x-particle
 # cases of Fig. 8 about 8x that, so resources.runtime below is per rule (minutes).
 cluster: >-
   mkdir -p slurm-logs &&
