@@ -4,7 +4,6 @@ add_library(rbc_coupled
   case_reader.cpp
   cell_measurement.cpp
   cell_placement.cpp
-  neighbour_pairs.cpp
   implicit_springs.cpp
   coupled_step.cpp
   run_output.cpp
@@ -13,7 +12,7 @@ add_library(rbc_coupled
 )
 target_include_directories(rbc_coupled PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rbc_coupled
-  PUBLIC rbc_common rbc_membrane Eigen3::Eigen
+  PUBLIC rbc_common rbc_membrane rbc_mps Eigen3::Eigen
   PRIVATE rbc_build_flags tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
 add_executable(rbc-run apps/rbc_run.cpp)

@@ -122,16 +122,7 @@ std::vector<KeyInfo> make_table() {
 
 std::string format_default(const KeyInfo& k) {
   if (!k.default_note.empty()) return k.default_note;
-  const CaseParameters p;
-  std::ostringstream os;
-  os << std::setprecision(6);
-  std::visit([&](auto m) {
-    using T = std::decay_t<decltype(p.*m)>;
-    if constexpr (std::is_same_v<T, std::string>) os << '"' << p.*m << '"';
-    else if constexpr (std::is_same_v<T, bool>) os << (p.*m ? "true" : "false");
-    else os << p.*m;
-  }, k.member);
-  return os.str();
+  return format_value(k, CaseParameters{}, 6);
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -150,6 +141,18 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 } // namespace
+
+std::string format_value(const KeyInfo& k, const CaseParameters& p, int precision) {
+  std::ostringstream os;
+  os << std::setprecision(precision);
+  std::visit([&](auto m) {
+    using T = std::decay_t<decltype(p.*m)>;
+    if constexpr (std::is_same_v<T, std::string>) os << '"' << p.*m << '"';
+    else if constexpr (std::is_same_v<T, bool>) os << (p.*m ? "true" : "false");
+    else os << p.*m;
+  }, k.member);
+  return os.str();
+}
 
 const std::vector<KeyInfo>& case_keys() {
   static const std::vector<KeyInfo> table = make_table();

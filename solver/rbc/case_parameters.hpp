@@ -87,6 +87,10 @@ std::string nearest_key(const std::string& name);
 /// The table as text for `rbc-run --help-keys`.
 std::string keys_help_text();
 
+/// The value of key k in p as TOML text (strings quoted, booleans true/false), numbers with
+/// `precision` significant digits.
+std::string format_value(const KeyInfo& k, const CaseParameters& p, int precision);
+
 // ---- Derived quantities ----
 
 /// Shear rate γ̇ = 2 u0 / D [1/s] (Sec. II C).

@@ -193,17 +193,8 @@ CaseParameters read_table(const std::optional<toml::table>& table, const std::st
   return p;
 }
 
-std::string value_text(const KeyInfo& k, const CaseParameters& p) {
-  std::ostringstream os;
-  os << std::setprecision(17);
-  std::visit([&](auto m) {
-    using T = std::decay_t<decltype(p.*m)>;
-    if constexpr (std::is_same_v<T, std::string>) os << '"' << p.*m << '"';
-    else if constexpr (std::is_same_v<T, bool>) os << (p.*m ? "true" : "false");
-    else os << p.*m;
-  }, k.member);
-  return os.str();
-}
+/// Round-trip precision: the echoed case and the restart hash must reproduce every double.
+std::string value_text(const KeyInfo& k, const CaseParameters& p) { return format_value(k, p, 17); }
 
 } // namespace
 

@@ -7,6 +7,7 @@
 
 #include <unsupported/Eigen/IterativeSolvers>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -14,24 +15,6 @@ namespace rbc::coupled {
 
 using mps::ParticleType;
 using Triplet = Eigen::Triplet<double>;
-constexpr double dim = 2.0; // the d of the MPS operators
-
-LatticeKernel LatticeKernel::make(double d0, double radius_over_d0) {
-  LatticeKernel k;
-  k.radius_m = radius_over_d0 * d0;
-  double sw = 0, swr2 = 0;
-  const int m = static_cast<int>(std::ceil(radius_over_d0)) + 1;
-  for (int i = -m; i <= m; ++i)
-    for (int j = -m; j <= m; ++j) {
-      const double r = std::hypot(i, j) * d0;
-      if (r <= 0.0 || r >= k.radius_m) continue;
-      sw += k.weight(r);
-      swr2 += k.weight(r) * r * r;
-    }
-  k.n0 = sw;
-  k.lambda_m2 = swr2 / sw;
-  return k;
-}
 
 namespace {
 bool mobile(ParticleType t) { return t == ParticleType::fluid || t == ParticleType::membrane; }
@@ -43,8 +26,9 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 CoupledStep::CoupledStep(const CaseParameters& p, const Channel& channel, const MembraneModel& model)
     : p_(p), channel_(channel), model_(model),
-      viscous_(LatticeKernel::make(p.d0_m, p.re_viscosity_over_d0)),
-      pressure_(LatticeKernel::make(p.d0_m, p.re_pressure_over_d0)) {}
+      viscous_(mps::KernelConstants::from_square_lattice(p.d0_m, p.re_viscosity_over_d0)),
+      pressure_(mps::KernelConstants::from_square_lattice(p.d0_m, p.re_pressure_over_d0)),
+      search_(std::max(viscous_.radius_m, pressure_.radius_m), channel.length_m) {}
 
 double CoupledStep::time_step(const CoupledState& s) const {
   double umax = std::abs(p_.wall_speed_m_s);
@@ -54,7 +38,20 @@ double CoupledStep::time_step(const CoupledState& s) const {
 }
 
 void CoupledStep::find_neighbours(const CoupledState& s) {
-  pairs_ = find_pairs(s.particles.position_m, std::max(viscous_.radius_m, pressure_.radius_m), channel_.length_m);
+  const Eigen::Matrix2Xd& r = s.particles.position_m;
+  // A blown-up step can throw particles far off in y; the cell list would then allocate
+  // cells across that whole range. Fail with a message instead.
+  ensure_numerics(r.allFinite() && (r.row(1).maxCoeff() - r.row(1).minCoeff()) < 1e6 * search_.cutoff_m(),
+                  "neighbour search: particle positions non-finite or spread far beyond the channel at step ",
+                  s.step);
+  search_.rebuild(r);
+  pairs_ = search_.pairs();
+  for (const auto& q : pairs_)
+    ensure_numerics(q.distance_m > 0.0, "particles ", q.i, " and ", q.j, " coincide at step ", s.step);
+  // The collision pass updates velocities pair after pair, so its result depends on the
+  // pair order: keep one fixed order, independent of the cell layout.
+  std::sort(pairs_.begin(), pairs_.end(),
+            [](const mps::NeighbourPair& a, const mps::NeighbourPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   // Unknowns: two velocity components per mobile particle, one pressure per non-dummy
   // particle, and the area multiplier.
   const int n = s.particles.size();
@@ -112,9 +109,9 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
                            Eigen::VectorXd& rhs, double dt) const {
   const auto& P = s.particles;
   const double rho = p_.density_kg_m3, d0 = p_.d0_m;
-  const double c_visc = 2 * dim / (viscous_.lambda_m2 * viscous_.n0);
-  const double c_grad = dim / pressure_.n0;
-  const double c_lap = 2 * dim / (pressure_.lambda_m2 * pressure_.n0);
+  const double c_visc = viscous_.laplacian_factor();  // 2d/(lambda n0)
+  const double c_grad = pressure_.gradient_factor();  // d/n0
+  const double c_lap = pressure_.laplacian_factor();
   const double tau = p_.stabiliser_tau_over_dt * dt;
   rhs.setZero(unknowns_);
   auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };

@@ -17,7 +17,8 @@
 // Laurence, JCP 228:6703, 2009), because the adjoint gradient has no short-range repulsion.
 #include "solver/rbc/case_parameters.hpp"
 #include "solver/rbc/coupled_state.hpp"
-#include "solver/rbc/neighbour_pairs.hpp"
+#include "solver/mps/kernel.hpp"
+#include "solver/mps/neighbour_search.hpp"
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -26,13 +27,6 @@
 #include <string>
 
 namespace rbc::coupled {
-
-/// n0 and lambda of the MPS weight w = r_e/r - 1 summed over the interior square lattice.
-struct LatticeKernel {
-  double radius_m = 0, n0 = 0, lambda_m2 = 0;
-  static LatticeKernel make(double d0_m, double radius_over_d0);
-  [[nodiscard]] double weight(double r) const { return r < radius_m ? radius_m / r - 1.0 : 0.0; }
-};
 
 /// What one step measured (written to angles.csv and the log).
 struct StepDiagnostics {
@@ -84,8 +78,9 @@ private:
   CaseParameters p_;
   Channel channel_;
   MembraneModel model_;
-  LatticeKernel viscous_, pressure_;
-  std::vector<Pair> pairs_;        ///< within the viscous radius (the larger one)
+  mps::KernelConstants viscous_, pressure_; ///< n0 and lambda from the square lattice (MPS core)
+  mps::NeighbourSearch search_;             ///< cell list over the larger of the two radii
+  std::vector<mps::NeighbourPair> pairs_;   ///< this step's pairs, sorted by (i, j)
   std::vector<int> velocity_index_; ///< per particle: first velocity unknown, or -1
   std::vector<int> pressure_index_; ///< per particle: pressure unknown, or -1
   int area_index_ = -1;
