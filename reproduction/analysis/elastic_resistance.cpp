@@ -52,6 +52,16 @@ double ElasticResistance::resistance_force(double L_m) const {
   return 0.5 * k_B_ * sum; // Eq. (6): F_Mem = dE_B/dL
 }
 
+namespace {
+/// F*_Max (with where it occurs) and F*_Min of a sampled curve.
+void set_extrema(ResistanceCurve& c) {
+  const auto max_it = std::max_element(c.F_star.begin(), c.F_star.end());
+  c.F_star_max = *max_it;
+  c.L_star_at_max = c.L_star[static_cast<std::size_t>(max_it - c.F_star.begin())];
+  c.F_star_min = *std::min_element(c.F_star.begin(), c.F_star.end());
+}
+} // namespace
+
 ResistanceCurve resistance_curve(const ElasticResistance& model, double fluid_force_N_per_m, int samples) {
   require(samples >= 8, "--samples must be at least 8, got ", samples);
   require(fluid_force_N_per_m > 0.0, "fluid force scale must be positive");
@@ -66,10 +76,7 @@ ResistanceCurve resistance_curve(const ElasticResistance& model, double fluid_fo
     c.F_Mem_N_per_m.push_back(F);
     c.F_star.push_back(F / fluid_force_N_per_m);
   }
-  const auto max_it = std::max_element(c.F_star.begin(), c.F_star.end());
-  c.F_star_max = *max_it;
-  c.L_star_at_max = c.L_star[static_cast<std::size_t>(max_it - c.F_star.begin())];
-  c.F_star_min = *std::min_element(c.F_star.begin(), c.F_star.end());
+  set_extrema(c);
   return c;
 }
 
@@ -106,10 +113,7 @@ ResistanceCurve nodal_shift_resistance_curve(const membrane::Points& shape, cons
     c.F_Mem_N_per_m.push_back(F);
     c.F_star.push_back(F / fluid_force_N_per_m);
   }
-  const auto max_it = std::max_element(c.F_star.begin(), c.F_star.end());
-  c.F_star_max = *max_it;
-  c.L_star_at_max = c.L_star[static_cast<std::size_t>(max_it - c.F_star.begin())];
-  c.F_star_min = *std::min_element(c.F_star.begin(), c.F_star.end());
+  set_extrema(c);
   return c;
 }
 
