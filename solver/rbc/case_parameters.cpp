@@ -72,6 +72,10 @@ std::vector<KeyInfo> make_table() {
                    "influence radius of number density, gradient and pressure Laplacian / d0"));
   t.push_back(real("safe_distance_over_d0", "1", &P::safe_distance_over_d0, 0.0, 1.0, false,
                    "lattice fluid particles closer than this to a membrane particle are removed"));
+  t.push_back(integer("packing_iterations", "1", &P::packing_iterations, 0, 1e5,
+                      "sweeps of initial particle packing (shifting with the membrane and walls frozen, no "
+                      "particle allowed across the membrane) before t = 0, so the run starts from a relaxed "
+                      "number density instead of the gaps the safe-distance removal leaves (0 = off)"));
   t.push_back(real("courant", "1", &P::courant, 0.0, 2.0, true,
                    "time step = courant*d0/max(u0, max speed), at most dt_max_s"));
   t.push_back(real("dt_max_s", "s", &P::dt_max_s, 0.0, 1.0, true,

@@ -34,6 +34,7 @@ struct CaseParameters {
   double re_viscosity_over_d0 = 3.1;
   double re_pressure_over_d0 = 2.1;
   double safe_distance_over_d0 = 0.6;
+  long packing_iterations = 300;          ///< initial particle packing sweeps (0 = off)
   double courant = 1.0;
   double dt_max_s = 4.0e-5;
   long refactor_every_steps = 10;        ///< upper bound of the time step (walls at rest)

@@ -60,6 +60,12 @@ bool inside_polygon(const Eigen::Matrix2Xd& r, const Eigen::Vector2d& p) {
   return inside;
 }
 
+bool inside_periodic_cell(const Eigen::Matrix2Xd& r, const Eigen::Vector2d& centre, double period_m,
+                          Eigen::Vector2d p) {
+  p.x() -= period_m * std::round((p.x() - centre.x()) / period_m);
+  return inside_polygon(r, p);
+}
+
 Eigen::Matrix2Xd unwrap_periodic(const Eigen::Matrix2Xd& r, double period_m) {
   Eigen::Matrix2Xd out = r;
   for (Eigen::Index i = 1; i < r.cols(); ++i) {

@@ -27,6 +27,11 @@ double marker_angle(const Eigen::Matrix2Xd& r, int marker);
 /// may go either way).
 bool inside_polygon(const Eigen::Matrix2Xd& r, const Eigen::Vector2d& p);
 
+/// inside_polygon for a point of the periodic channel: tested at its x-image nearest the
+/// cell's centroid `centre` (the cell polygon `r` unwrapped, period `period_m`).
+bool inside_periodic_cell(const Eigen::Matrix2Xd& r, const Eigen::Vector2d& centre, double period_m,
+                          Eigen::Vector2d p);
+
 /// Returns the polygon with every vertex moved by a multiple of `period_m` in x so that the
 /// chain is continuous (the membrane as one piece even when it straddles the periodic seam).
 Eigen::Matrix2Xd unwrap_periodic(const Eigen::Matrix2Xd& r, double period_m);

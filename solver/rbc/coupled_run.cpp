@@ -54,9 +54,8 @@ SideCheck check_sides(const CoupledState& s, const Eigen::Matrix2Xd& cell, const
   const Eigen::Vector2d centre = membrane::centroid(cell);
   for (int i = 0; i < s.particles.size(); ++i) {
     if (s.particles.type[static_cast<std::size_t>(i)] != mps::ParticleType::fluid) continue;
-    Eigen::Vector2d x = s.particles.position_m.col(i);
-    x.x() -= c.length_m * std::round((x.x() - centre.x()) / c.length_m); // image nearest the cell
-    const bool in = inside_polygon(cell, x);
+    const Eigen::Vector2d x = s.particles.position_m.col(i);
+    const bool in = inside_periodic_cell(cell, centre, c.length_m, x);
     const bool inner = s.particles.phase[static_cast<std::size_t>(i)] == mps::Phase::inner;
     out.inner_outside += inner && !in;
     out.plasma_inside += !inner && in;
@@ -132,12 +131,15 @@ void run_coupled(const RunOptions& o, std::ostream& terminal) {
   RunOutput out(o.out_dir, restart.has_value(), restart ? restart->angles_bytes : 0,
                 restart ? restart->snapshots : std::vector<Snapshot>{});
   CoupledStep step(p, channel, model);
+  std::optional<PackingReport> packing;
+  if (!restart && p.packing_iterations > 0) packing = step.pack(s, p.packing_iterations);
   const double gamma_dot = std::abs(shear_rate_1_s(p));
   const double rate = gamma_dot > 0 ? gamma_dot : 1.0; // walls at rest: "gamma t" is t * 1 1/s
   log.line("rbc-run: Tsubota & Wada (2010) coupled MPS model; k_B = " + sci(model.bending.k_B_N) +
            " N, k_L = " + sci(model.stretch.k_L_N) + " N, shear rate = " + sci(gamma_dot) +
            " 1/s, case hash " + std::to_string(hash));
   log.line(placement.text());
+  if (packing) log.line(packing->text());
   if (restart) log.line("restart from " + o.restart_dir->string() + " at step " + std::to_string(s.step));
 
   std::signal(SIGINT, on_signal);

@@ -3,6 +3,7 @@
 #include "solver/common/error.hpp"
 #include "solver/membrane/polygon.hpp"
 #include "solver/membrane/spring_energy.hpp"
+#include "solver/rbc/cell_measurement.hpp"
 #include "solver/rbc/implicit_springs.hpp"
 
 #include <unsupported/Eigen/IterativeSolvers>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 namespace rbc::coupled {
 
@@ -290,10 +292,10 @@ int CoupledStep::apply_collisions(CoupledState& s) const {
   return count;
 }
 
-void CoupledStep::shift_fluid_particles(CoupledState& s) const {
+double CoupledStep::shift_fluid_particles(CoupledState& s) const {
   // delta r_i = -beta d0 sum_j (w_ij/n0) r_ij/|r_ij|, capped; on the pairs of this step with
   // separations advanced by the step's velocities. Membrane and walls are not shifted.
-  if (p_.shifting_beta <= 0) return;
+  if (p_.shifting_beta <= 0) return 0.0;
   auto& P = s.particles;
   Eigen::Matrix2Xd shift = Eigen::Matrix2Xd::Zero(2, P.size());
   for (const auto& q : pairs_) {
@@ -307,12 +309,74 @@ void CoupledStep::shift_fluid_particles(CoupledState& s) const {
     shift.col(q.j) += w / pressure_.n0 * e;
   }
   const double cap = p_.shifting_cap_over_d0 * p_.d0_m;
+  double largest = 0.0;
   for (int i = 0; i < P.size(); ++i) {
     if (P.type[static_cast<std::size_t>(i)] != ParticleType::fluid) continue;
     Eigen::Vector2d dr = p_.shifting_beta * p_.d0_m * shift.col(i);
     if (dr.norm() > cap) dr *= cap / dr.norm();
     P.position_m.col(i) += dr;
+    largest = std::max(largest, dr.norm());
   }
+  return largest;
+}
+
+void CoupledStep::wrap_periodic(CoupledState& s) const {
+  auto& x = s.particles.position_m;
+  for (int i = 0; i < s.particles.size(); ++i) {
+    x(0, i) = std::fmod(x(0, i), channel_.length_m);
+    if (x(0, i) < 0) x(0, i) += channel_.length_m;
+  }
+}
+
+double CoupledStep::min_fluid_pair_distance(const CoupledState& s) const {
+  double m = 1e300;
+  for (const auto& q : pairs_)
+    if (s.particles.type[static_cast<std::size_t>(q.i)] == ParticleType::fluid ||
+        s.particles.type[static_cast<std::size_t>(q.j)] == ParticleType::fluid)
+      m = std::min(m, q.distance_m);
+  return m;
+}
+
+std::string PackingReport::text() const {
+  std::ostringstream os;
+  os << "initial packing: " << iterations << " sweeps; inner-fluid max |n - n0|/n0 " << inner_max_deviation_before
+     << " -> " << inner_max_deviation_after << ", closest pair with a fluid particle " << min_pair_distance_before_m << " -> "
+     << min_pair_distance_after_m << " m, largest shift in the last sweep " << largest_last_shift_m << " m, "
+     << refused_moves << " shifts refused at the membrane or a wall";
+  return os.str();
+}
+
+PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
+  PackingReport r;
+  r.iterations = iterations;
+  StepDiagnostics d;
+  find_neighbours(s);
+  compute_number_density(s, d);
+  r.inner_max_deviation_before = d.inner_density_max_deviation;
+  r.min_pair_distance_before_m = min_fluid_pair_distance(s);
+  const Eigen::Matrix2Xd cell = s.membrane_positions(channel_.length_m);
+  const Eigen::Vector2d centre = membrane::centroid(cell);
+  auto& P = s.particles;
+  for (long k = 0; k < iterations; ++k) {
+    const Eigen::Matrix2Xd before = P.position_m;
+    r.largest_last_shift_m = shift_fluid_particles(s);
+    for (int i = 0; i < P.size(); ++i) {
+      if (P.type[static_cast<std::size_t>(i)] != ParticleType::fluid) continue;
+      const Eigen::Vector2d x = P.position_m.col(i);
+      const bool inner = P.phase[static_cast<std::size_t>(i)] == mps::Phase::inner;
+      if (inside_periodic_cell(cell, centre, channel_.length_m, x) != inner || x.y() < 0 ||
+          x.y() > channel_.height_m) {
+        P.position_m.col(i) = before.col(i);
+        ++r.refused_moves;
+      }
+    }
+    wrap_periodic(s);
+    find_neighbours(s);
+  }
+  compute_number_density(s, d);
+  r.inner_max_deviation_after = d.inner_density_max_deviation;
+  r.min_pair_distance_after_m = min_fluid_pair_distance(s);
+  return r;
 }
 
 Eigen::SparseMatrix<double> CoupledStep::symmetric_system(CoupledState& s, double dt) {
@@ -366,10 +430,7 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
     q.distance_m = q.r_ij_m.norm();
   }
   shift_fluid_particles(s);
-  for (int i = 0; i < P.size(); ++i) {
-    P.position_m(0, i) = std::fmod(P.position_m(0, i), channel_.length_m);
-    if (P.position_m(0, i) < 0) P.position_m(0, i) += channel_.length_m;
-  }
+  wrap_periodic(s);
   d.min_pair_distance_m = 1e300;
   for (const auto& q : pairs_) {
     d.min_pair_distance_m = std::min(d.min_pair_distance_m, q.distance_m);

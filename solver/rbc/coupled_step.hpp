@@ -45,6 +45,17 @@ struct StepDiagnostics {
   double max_speed_m_s = 0;
 };
 
+/// What the initial packing did.
+struct PackingReport {
+  long iterations = 0;
+  double largest_last_shift_m = 0;     ///< largest shift in the last sweep
+  double inner_max_deviation_before = 0; ///< max |n - n0|/n0 of inner fluid before packing
+  double inner_max_deviation_after = 0;
+  double min_pair_distance_before_m = 0, min_pair_distance_after_m = 0; ///< pairs with a fluid particle
+  int refused_moves = 0;               ///< shifts not applied because they crossed the membrane or a wall
+  [[nodiscard]] std::string text() const;
+};
+
 class CoupledStep {
 public:
   using Factor = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>;
@@ -56,6 +67,14 @@ public:
 
   /// Advances the state by one step of length dt. Throws NumericalError on NaN or solver failure.
   StepDiagnostics advance(CoupledState& s, double dt);
+
+  /// Initial particle packing (Colagrossi, Bouscasse, Antuono & Marrone, Comput. Phys. Commun.
+  /// 183:1641, 2012, in the shifting form used in every step): the fluid particles are shifted
+  /// `iterations` times with the membrane and the walls frozen; a shift that would carry a
+  /// particle across the membrane or past the first wall row is not applied. The lattice with
+  /// the particles near the membrane removed has gaps (n below n0) and close pairs; relaxing
+  /// them before t = 0 keeps that start-up transient out of the density and area records.
+  PackingReport pack(CoupledState& s, long iterations);
 
   [[nodiscard]] int unknowns() const { return unknowns_; }
 
@@ -73,7 +92,10 @@ private:
   void solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
              StepDiagnostics& d, long step);
   int apply_collisions(CoupledState& s) const;
-  void shift_fluid_particles(CoupledState& s) const;
+  /// Returns the largest shift applied [m].
+  double shift_fluid_particles(CoupledState& s) const;
+  void wrap_periodic(CoupledState& s) const;
+  [[nodiscard]] double min_fluid_pair_distance(const CoupledState& s) const;
 
   CaseParameters p_;
   Channel channel_;

@@ -1,14 +1,18 @@
 // Verification of the coupled model (issues 5 and 9) at the paper's resolution and the step the
 // solver uses for production runs (Courant 1, dt = 4e-5 s), shortened for CI:
 //  - cell at rest (walls still), uniform theta0 = 0, stiffest Ca_B = 0.05 (k_B = 2e-9 N):
-//    enclosed area within 0.5 % over 50 steps (2 ms; the issue's 50 ms is left to longer runs);
+//    enclosed area and inner-fluid mean number density within 0.5 % over 50 steps (2 ms; the
+//    issue's 50 ms is the CoupledConservationFull case, label reproduction);
 //  - shear, uniform theta0 = 0, Ca_B = 0.5, to gamma t = 4: area and perimeter within 1 %;
-//  - both: no fluid particle on the wrong side of the membrane in any step, the inner-fluid
-//    mean number-density deviation |<n> - n0|/n0 below 10 %.
+//  - in all: no fluid particle on the wrong side of the membrane in any step, and the local
+//    number-density deviation |n - n0|/n0 of every inner-fluid particle below w(d0)/n0 (= 0.168
+//    for r_e = 2.1 d0): no particle has lost or gained more than one nearest neighbour's worth
+//    of number density — no voids, no clusters.
 // The shape comes from the rbc_shape fixture (rbc-shape's shape.csv).
 #include "solver/common/error.hpp"
 #include "solver/rbc/case_reader.hpp"
 #include "solver/rbc/coupled_run.hpp"
+#include "solver/mps/kernel.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 using namespace rbc::coupled;
@@ -53,21 +58,47 @@ std::map<std::string, std::vector<double>> run_case(const std::string& name, con
   return read_csv(o.out_dir / "angles.csv");
 }
 
-void check_conservation(const std::map<std::string, std::vector<double>>& c, double area_bound, std::size_t steps) {
+/// Largest relative drift of the inner-fluid mean number density from its value at the first
+/// step (step 0 is written before any number density is computed).
+double density_drift(const std::map<std::string, std::vector<double>>& c) {
+  const auto& m = c.at("inner_density_mean_deviation");
+  double worst = 0;
+  for (std::size_t k = 1; k < m.size(); ++k) worst = std::max(worst, std::abs((1 + m[k]) / (1 + m[1]) - 1));
+  return worst;
+}
+
+/// The stated bound on the local inner-fluid number-density deviation: one nearest neighbour's
+/// weight, w(d0)/n0, of the number-density kernel.
+double local_density_bound() {
+  const rbc::coupled::CaseParameters p;
+  const auto k = rbc::mps::KernelConstants::from_square_lattice(p.d0_m, p.re_pressure_over_d0);
+  return k.weight(p.d0_m) / k.n0;
+}
+
+/// Area within area_bound of its initial value, no fluid particle on the wrong side, the local
+/// density bound, and (at rest, where it is the issue's criterion) the mean inner density within
+/// density_bound of its first-step value. Under shear the mean is printed only: plasma passing
+/// the membrane enters the inner particles' neighbourhoods and moves it by a few 0.1 %.
+void check_conservation(const std::map<std::string, std::vector<double>>& c, double area_bound, std::size_t steps,
+                        std::optional<double> density_bound = std::nullopt) {
   const auto& area = c.at("area_m2");
   ASSERT_GE(area.size(), steps + 1); // more rows if a particle outran the walls and shortened dt
-  double worst = 0, worst_density = 0;
+  double worst = 0, worst_local = 0;
   for (std::size_t k = 0; k < area.size(); ++k) {
     worst = std::max(worst, std::abs(area[k] / area[0] - 1));
     EXPECT_EQ(c.at("inner_particles_outside")[k], 0) << "step " << k;
     EXPECT_EQ(c.at("plasma_particles_inside")[k], 0) << "step " << k;
     EXPECT_EQ(c.at("fluid_beyond_walls")[k], 0) << "step " << k;
-    if (k > 0) worst_density = std::max(worst_density, std::abs(c.at("inner_density_mean_deviation")[k]));
+    if (k > 0) worst_local = std::max(worst_local, c.at("inner_density_max_deviation")[k]);
   }
-  std::cout << "largest area drift " << 100 * worst << " %, largest inner mean density deviation "
-            << 100 * worst_density << " %\n";
+  const double drift = density_drift(c), bound = local_density_bound();
+  std::cout << "largest area drift " << 100 * worst << " %, largest inner mean density drift " << 100 * drift
+            << " %, largest local inner |n - n0|/n0 " << worst_local << " (bound " << bound << ")\n";
   EXPECT_LT(worst, area_bound);
-  EXPECT_LT(worst_density, 0.10);
+  if (density_bound) {
+    EXPECT_LT(drift, *density_bound);
+  }
+  EXPECT_LT(worst_local, bound);
 }
 
 } // namespace
@@ -75,7 +106,7 @@ void check_conservation(const std::map<std::string, std::vector<double>>& c, dou
 TEST(CoupledConservation, CellAtRestStiffestUniformFlatNaturalState) {
   const auto c = run_case("rest_ca0.05_theta0", {"natural_state=uniform", "theta0_uniform_rad=0", "wall_speed_m_s=0",
                                                  "k_b_N=2e-9", "dt_max_s=4e-5", "max_steps=50", "output_every_gamma_t=1"});
-  check_conservation(c, 0.005, 50);
+  check_conservation(c, 0.005, 50, 0.005);
 }
 
 TEST(CoupledConservation, ShearUniformFlatNaturalStateCaB05) {
@@ -126,13 +157,6 @@ TEST(CoupledRestart, ContinuesBitwiseIdentically) {
 
 // ---- Issue 9 at full length (label reproduction; 20-60 min each on this machine). ----
 namespace {
-/// Largest relative drift of the inner-fluid mean number density from its first measured value.
-double density_drift(const std::map<std::string, std::vector<double>>& c) {
-  const auto& m = c.at("inner_density_mean_deviation");
-  double worst = 0;
-  for (std::size_t k = 1; k < m.size(); ++k) worst = std::max(worst, std::abs((1 + m[k]) / (1 + m[1]) - 1));
-  return worst;
-}
 void print_drift_curve(const std::map<std::string, std::vector<double>>& c) {
   // Drift curves next to the paper's assumption of a constant area (0 % drift).
   const auto& g = c.at("gamma_t");
@@ -150,8 +174,7 @@ TEST(CoupledConservationFull, RestStiffestFlatNaturalState50ms) {
                                         "k_b_N=2e-9", "dt_max_s=4e-5", "max_steps=1250", "output_every_gamma_t=0.01",
                                         "checkpoint_every_gamma_t=0.01"});
   print_drift_curve(c);
-  check_conservation(c, 0.005, 1250);
-  EXPECT_LT(density_drift(c), 0.005);
+  check_conservation(c, 0.005, 1250, 0.005);
 }
 
 TEST(CoupledConservationFull, ShearFlatNaturalStateCaB05To200) {

@@ -4,6 +4,7 @@
 #include "solver/membrane/polygon.hpp"
 #include "solver/rbc/cell_measurement.hpp"
 #include "solver/rbc/cell_placement.hpp"
+#include "solver/rbc/coupled_step.hpp"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -140,4 +141,36 @@ TEST(MembraneModel, ReferenceLengthsAndAnglesFromTheFile) {
   m = make_membrane_model(p, shape);
   EXPECT_NEAR(m.bending.reference_angle_rad.maxCoeff(), 2 * pi / 48, 1e-15);
   EXPECT_NEAR(m.bending.reference_angle_rad.minCoeff(), 2 * pi / 48, 1e-15);
+}
+
+TEST(InitialPacking, RelaxesTheGapsWithoutMovingAnythingAcrossTheMembrane) {
+  CaseParameters p;
+  const Channel c = make_channel(p);
+  const auto shape = shape_of(ellipse(3.8e-6, 1.3e-6, 0.0));
+  PlacementReport rep;
+  CoupledState s = place_cell(p, c, shape, rep);
+  const CoupledState placed = s;
+  const MembraneModel model = make_membrane_model(p, shape);
+  CoupledStep step(p, c, model);
+  const PackingReport r = step.pack(s, 300);
+  // The removal near the membrane leaves inner particles with n far from n0 and close pairs:
+  // packing must relax both, and converge (tiny last shifts).
+  EXPECT_GT(r.inner_max_deviation_before, 0.2);
+  EXPECT_LT(r.inner_max_deviation_after, 0.5 * r.inner_max_deviation_before);
+  EXPECT_GT(r.min_pair_distance_after_m, r.min_pair_distance_before_m);
+  EXPECT_LT(r.largest_last_shift_m, 1e-2 * p.d0_m);
+  const auto cell = s.membrane_positions(c.length_m);
+  for (int i = 0; i < s.particles.size(); ++i) {
+    const auto t = s.particles.type[static_cast<std::size_t>(i)];
+    if (t != rbc::mps::ParticleType::fluid) {
+      // Membrane, walls and dummies stay exactly where they were.
+      EXPECT_EQ(s.particles.position_m.col(i), placed.particles.position_m.col(i)) << "particle " << i;
+      continue;
+    }
+    const bool inner = s.particles.phase[static_cast<std::size_t>(i)] == rbc::mps::Phase::inner;
+    EXPECT_EQ(inside_polygon(cell, s.particles.position_m.col(i)), inner) << "particle " << i;
+    EXPECT_GE(s.particles.position_m(1, i), 0.0);
+    EXPECT_LE(s.particles.position_m(1, i), c.height_m);
+  }
+  EXPECT_EQ(s.particles.velocity_m_s, placed.particles.velocity_m_s); // positions only
 }
