@@ -13,7 +13,7 @@ add_library(rbc_coupled
 target_include_directories(rbc_coupled PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rbc_coupled
   PUBLIC rbc_common rbc_membrane rbc_mps Eigen3::Eigen
-  PRIVATE rbc_build_flags tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+  PRIVATE rbc_build_flags SuiteSparse::SuiteSparse tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
 add_executable(rbc-run apps/rbc_run.cpp)
 target_link_libraries(rbc-run PRIVATE rbc_coupled CLI11::CLI11 rbc_build_flags)

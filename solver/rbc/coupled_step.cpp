@@ -6,6 +6,7 @@
 #include "solver/rbc/cell_measurement.hpp"
 #include "solver/rbc/implicit_springs.hpp"
 
+#include <Eigen/CholmodSupport>
 #include <unsupported/Eigen/IterativeSolvers>
 
 #include <algorithm>
@@ -25,6 +26,23 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 } // namespace
+
+/// CHOLMOD's simplicial LDL^T (no pivoting: the flipped coupled matrix is quasi-definite) with
+/// METIS nested-dissection ordering. Measured on the canonical case's matrix (7,707 unknowns,
+/// 352k non-zeros), same load for all: Eigen's SimplicialLDLT with AMD factorised in 1,633 ms
+/// and solved in 14.9 ms (2.54M non-zeros in L); CHOLMOD with AMD 1,905 / 12.6 ms; with METIS
+/// 1,214 / 8.2 ms; with CHOLMOD's own nested dissection 1,168 / 8.8 ms. The solve matters
+/// most: GMRES applies it ~20 times per step between refactorisations.
+class CoupledStep::Factor : public Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> {
+public:
+  Factor() {
+    cholmod().nmethods = 1;
+    cholmod().method[0].ordering = CHOLMOD_METIS;
+    cholmod().postorder = 1;
+  }
+};
+
+CoupledStep::~CoupledStep() = default;
 
 CoupledStep::CoupledStep(const CaseParameters& p, const Channel& channel, const MembraneModel& model)
     : p_(p), channel_(channel), model_(model),

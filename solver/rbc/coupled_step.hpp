@@ -21,7 +21,6 @@
 #include "solver/mps/neighbour_search.hpp"
 
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 
 #include <memory>
 #include <string>
@@ -58,9 +57,14 @@ struct PackingReport {
 
 class CoupledStep {
 public:
-  using Factor = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>;
+  /// The sparse LDL^T factor of the coupled matrix (CHOLMOD, defined in coupled_step.cpp so
+  /// that users of this header need no SuiteSparse include path).
+  class Factor;
 
   CoupledStep(const CaseParameters& p, const Channel& channel, const MembraneModel& model);
+  ~CoupledStep();
+  CoupledStep(const CoupledStep&) = delete;
+  CoupledStep& operator=(const CoupledStep&) = delete;
 
   /// Time step from the flow: courant d0 / max(u0, largest particle speed).
   [[nodiscard]] double time_step(const CoupledState& s) const;

@@ -7,7 +7,7 @@ target_compile_definitions(test_coupled_conservation PRIVATE
   RBC_OUT_DIR="${PROJECT_BINARY_DIR}/verification_coupled_runs")
 add_test(NAME coupled_conservation COMMAND test_coupled_conservation)
 set_tests_properties(coupled_conservation PROPERTIES LABELS verification TIMEOUT 240
-  FIXTURES_REQUIRED rbc_shape)
+  FIXTURES_REQUIRED rbc_shape FIXTURES_SETUP coupled_short_runs)
 set_tests_properties(coupled_conservation PROPERTIES ENVIRONMENT "GTEST_FILTER=-CoupledConservationFull.*")
 
 # Issue 9 at full length (50 ms at rest; gamma t = 200 in shear): label reproduction.
@@ -16,5 +16,22 @@ foreach(full RestStiffestFlatNaturalState50ms ShearFlatNaturalStateCaB05To200 Sh
   add_test(NAME coupled_conservation_full_${full}
     COMMAND test_coupled_conservation --gtest_filter=CoupledConservationFull.${full})
   set_tests_properties(coupled_conservation_full_${full} PROPERTIES LABELS reproduction TIMEOUT 7200
-    FIXTURES_REQUIRED rbc_shape)
+    FIXTURES_REQUIRED rbc_shape FIXTURES_SETUP coupled_full_runs)
 endforeach()
+
+# The drift curves (area, inner mean and local number density) next to the paper's constant area.
+if(RBC_PYTHON)
+  set(runs ${PROJECT_BINARY_DIR}/verification_coupled_runs)
+  set(plot ${CMAKE_CURRENT_SOURCE_DIR}/plot_drift.py)
+  add_test(NAME coupled_conservation_drift_plot COMMAND ${RBC_PYTHON} ${plot} ${runs}/drift_short.png
+    ${runs}/rest_ca0.05_theta0=rest,Ca_B=0.05,theta0=0 ${runs}/shear_ca0.5_theta0=shear,Ca_B=0.5,theta0=0)
+  set_tests_properties(coupled_conservation_drift_plot PROPERTIES LABELS verification TIMEOUT 60
+    FIXTURES_REQUIRED coupled_short_runs)
+  add_test(NAME coupled_conservation_full_drift_plot_rest COMMAND ${RBC_PYTHON} ${plot} ${runs}/drift_full_rest.png
+    ${runs}/full_rest=rest,Ca_B=0.05,theta0=0)
+  add_test(NAME coupled_conservation_full_drift_plot_shear COMMAND ${RBC_PYTHON} ${plot}
+    ${runs}/drift_full_shear.png ${runs}/full_shear_theta0_ca0.5=theta0=0,Ca_B=0.5
+    ${runs}/full_shear_alpha3.5_ca5=alpha=3.5,Ca_B=5 ${runs}/full_shear_alpha1_ca0.05=alpha=1,Ca_B=0.05)
+  set_tests_properties(coupled_conservation_full_drift_plot_rest coupled_conservation_full_drift_plot_shear
+    PROPERTIES LABELS reproduction TIMEOUT 60 FIXTURES_REQUIRED coupled_full_runs)
+endif()

@@ -2,7 +2,8 @@
 // (20 x 20 um, d0 = 0.4 um, ~2,900 particles, ~7,700 unknowns) at the production step
 // (Courant 1): the canonical case (Ca_B = 1, alpha = 1) and the stiffest one (Ca_B = 0.05).
 // Issue 5's target: the canonical case to gamma t = 200 (5,000 steps) in <= 60 s, i.e.
-// <= 12 ms per step. Counters: sparse factorisations and GMRES iterations per step.
+// <= 12 ms per step. Counters: sparse factorisations and GMRES iterations per step. The
+// initial packing (part of every run) is done before the timed steps.
 #include "solver/membrane/shape_file.hpp"
 #include "solver/rbc/case_reader.hpp"
 #include "solver/rbc/cell_placement.hpp"
@@ -21,6 +22,7 @@ void coupled_step(benchmark::State& bench, const std::vector<std::string>& set) 
   PlacementReport report;
   CoupledState s = place_cell(p, channel, shape, report);
   CoupledStep step(p, channel, model);
+  step.pack(s, p.packing_iterations);
   for (int k = 0; k < 5; ++k) step.advance(s, step.time_step(s)); // start-up
   double factorisations = 0, iterations = 0;
   for (auto _ : bench) {
@@ -37,5 +39,15 @@ void coupled_step(benchmark::State& bench, const std::vector<std::string>& set) 
 BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1, std::vector<std::string>{})
     ->Unit(benchmark::kMillisecond)->Iterations(40);
 BENCHMARK_CAPTURE(coupled_step, stiffest_ca0_05_alpha1, std::vector<std::string>{"ca_b=0.05"})
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
+// Issue 9's hard cases (residual membrane stress), at the same production step.
+BENCHMARK_CAPTURE(coupled_step, issue9_rest_theta0_0_kb2e_9,
+                  std::vector<std::string>{"natural_state=uniform", "theta0_uniform_rad=0", "wall_speed_m_s=0",
+                                           "k_b_N=2e-9"})
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_CAPTURE(coupled_step, issue9_shear_theta0_0_ca0_5,
+                  std::vector<std::string>{"natural_state=uniform", "theta0_uniform_rad=0", "ca_b=0.5"})
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_CAPTURE(coupled_step, issue9_shear_alpha3_5_ca5, std::vector<std::string>{"alpha=3.5", "ca_b=5"})
     ->Unit(benchmark::kMillisecond)->Iterations(40);
 BENCHMARK_MAIN();
