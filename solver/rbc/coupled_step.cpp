@@ -38,7 +38,6 @@ public:
   Factor() {
     cholmod().nmethods = 1;
     cholmod().method[0].ordering = CHOLMOD_METIS;
-    cholmod().postorder = 1;
   }
 };
 
@@ -266,9 +265,15 @@ void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& r
   }
   if (!solved) {
     factor_ = std::make_unique<Factor>();
-    factor_->compute(sym);
-    ensure_numerics(factor_->info() == Eigen::Success, "coupled solve: sparse LDL^T factorisation failed at ",
-                    unknowns_, " unknowns");
+    // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
+    // each phase, so a failed ordering is an error message, not a null dereference.
+    factor_->analyzePattern(sym);
+    ensure_numerics(factor_->cholmod().status == CHOLMOD_OK, "coupled solve: CHOLMOD analysis failed (status ",
+                    factor_->cholmod().status, ") at ", unknowns_, " unknowns");
+    factor_->factorize(sym);
+    ensure_numerics(factor_->cholmod().status == CHOLMOD_OK && factor_->info() == Eigen::Success,
+                    "coupled solve: sparse LDL^T factorisation failed (CHOLMOD status ", factor_->cholmod().status,
+                    ") at ", unknowns_, " unknowns");
     x = factor_->solve(b);
     ++d.factorisations;
   }
@@ -366,7 +371,7 @@ std::string PackingReport::text() const {
 
 PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
   PackingReport r;
-  r.iterations = iterations;
+  r.iterations = p_.shifting_beta > 0 ? iterations : 0; // the sweeps are shifting sweeps
   StepDiagnostics d;
   find_neighbours(s);
   compute_number_density(s, d);
@@ -375,7 +380,7 @@ PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
   const Eigen::Matrix2Xd cell = s.membrane_positions(channel_.length_m);
   const Eigen::Vector2d centre = membrane::centroid(cell);
   auto& P = s.particles;
-  for (long k = 0; k < iterations; ++k) {
+  for (long k = 0; k < r.iterations; ++k) {
     const Eigen::Matrix2Xd before = P.position_m;
     r.largest_last_shift_m = shift_fluid_particles(s);
     for (int i = 0; i < P.size(); ++i) {

@@ -47,7 +47,7 @@ struct StepDiagnostics {
 /// What the initial packing did.
 struct PackingReport {
   long iterations = 0;
-  double largest_last_shift_m = 0;     ///< largest shift in the last sweep
+  double largest_last_shift_m = 0;     ///< largest shift computed in the last sweep (applied or refused)
   double inner_max_deviation_before = 0; ///< max |n - n0|/n0 of inner fluid before packing
   double inner_max_deviation_after = 0;
   double min_pair_distance_before_m = 0, min_pair_distance_after_m = 0; ///< pairs with a fluid particle
@@ -75,7 +75,7 @@ public:
   /// Initial particle packing (Colagrossi, Bouscasse, Antuono & Marrone, Comput. Phys. Commun.
   /// 183:1641, 2012, in the shifting form used in every step): the fluid particles are shifted
   /// `iterations` times with the membrane and the walls frozen; a shift that would carry a
-  /// particle across the membrane or past the first wall row is not applied. The lattice with
+  /// particle across the membrane or beyond a wall plane (y = 0, y = D) is not applied. The lattice with
   /// the particles near the membrane removed has gaps (n below n0) and close pairs; relaxing
   /// them before t = 0 keeps that start-up transient out of the density and area records.
   PackingReport pack(CoupledState& s, long iterations);

@@ -11,12 +11,14 @@ set_tests_properties(coupled_conservation PROPERTIES LABELS verification TIMEOUT
 set_tests_properties(coupled_conservation PROPERTIES ENVIRONMENT "GTEST_FILTER=-CoupledConservationFull.*")
 
 # Issue 9 at full length (50 ms at rest; gamma t = 200 in shear): label reproduction.
+# One fixture per run, so a plot starts only the runs it draws. (A run that fails its bounds
+# prints its drift curve in its own output; the plot is then not run.)
 foreach(full RestStiffestFlatNaturalState50ms ShearFlatNaturalStateCaB05To200 ShearAlpha35CaB5To200
         ShearAlpha1CaB005To200)
   add_test(NAME coupled_conservation_full_${full}
     COMMAND test_coupled_conservation --gtest_filter=CoupledConservationFull.${full})
   set_tests_properties(coupled_conservation_full_${full} PROPERTIES LABELS reproduction TIMEOUT 7200
-    FIXTURES_REQUIRED rbc_shape FIXTURES_SETUP coupled_full_runs)
+    FIXTURES_REQUIRED rbc_shape FIXTURES_SETUP coupled_full_${full})
 endforeach()
 
 # The drift curves (area, inner mean and local number density) next to the paper's constant area.
@@ -32,6 +34,8 @@ if(RBC_PYTHON)
   add_test(NAME coupled_conservation_full_drift_plot_shear COMMAND ${RBC_PYTHON} ${plot}
     ${runs}/drift_full_shear.png ${runs}/full_shear_theta0_ca0.5=theta0=0,Ca_B=0.5
     ${runs}/full_shear_alpha3.5_ca5=alpha=3.5,Ca_B=5 ${runs}/full_shear_alpha1_ca0.05=alpha=1,Ca_B=0.05)
-  set_tests_properties(coupled_conservation_full_drift_plot_rest coupled_conservation_full_drift_plot_shear
-    PROPERTIES LABELS reproduction TIMEOUT 60 FIXTURES_REQUIRED coupled_full_runs)
+  set_tests_properties(coupled_conservation_full_drift_plot_rest PROPERTIES LABELS reproduction TIMEOUT 60
+    FIXTURES_REQUIRED coupled_full_RestStiffestFlatNaturalState50ms)
+  set_tests_properties(coupled_conservation_full_drift_plot_shear PROPERTIES LABELS reproduction TIMEOUT 60
+    FIXTURES_REQUIRED "coupled_full_ShearFlatNaturalStateCaB05To200;coupled_full_ShearAlpha35CaB5To200;coupled_full_ShearAlpha1CaB005To200")
 endif()
