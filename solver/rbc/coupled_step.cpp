@@ -315,7 +315,7 @@ int CoupledStep::apply_collisions(CoupledState& s) const {
   return count;
 }
 
-double CoupledStep::shift_fluid_particles(CoupledState& s) const {
+double CoupledStep::shift_fluid_particles(CoupledState& s, bool sees_membrane) const {
   // delta r_i = -beta d0 sum_j (w_ij/n0) r_ij/|r_ij|, capped; on the pairs of this step with
   // separations advanced by the step's velocities. Membrane and walls are not shifted.
   if (p_.shifting_beta <= 0) return 0.0;
@@ -324,7 +324,7 @@ double CoupledStep::shift_fluid_particles(CoupledState& s) const {
   for (const auto& q : pairs_) {
     const double w = pressure_.weight(q.distance_m);
     if (w <= 0) continue;
-    if (!p_.shifting_sees_membrane && (P.type[static_cast<std::size_t>(q.i)] == ParticleType::membrane ||
+    if (!sees_membrane && (P.type[static_cast<std::size_t>(q.i)] == ParticleType::membrane ||
                                        P.type[static_cast<std::size_t>(q.j)] == ParticleType::membrane))
       continue;
     const Eigen::Vector2d e = q.r_ij_m / q.distance_m;
@@ -382,7 +382,8 @@ PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
   auto& P = s.particles;
   for (long k = 0; k < r.iterations; ++k) {
     const Eigen::Matrix2Xd before = P.position_m;
-    r.largest_last_shift_m = shift_fluid_particles(s);
+    // Packing always counts the membrane: without it the sweeps pile fluid onto the membrane.
+    r.largest_last_shift_m = shift_fluid_particles(s, true);
     for (int i = 0; i < P.size(); ++i) {
       if (P.type[static_cast<std::size_t>(i)] != ParticleType::fluid) continue;
       const Eigen::Vector2d x = P.position_m.col(i);
@@ -452,7 +453,7 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
     q.r_ij_m += dt * (P.velocity_m_s.col(q.j) - P.velocity_m_s.col(q.i));
     q.distance_m = q.r_ij_m.norm();
   }
-  shift_fluid_particles(s);
+  shift_fluid_particles(s, p_.shifting_sees_membrane);
   wrap_periodic(s);
   d.min_pair_distance_m = 1e300;
   for (const auto& q : pairs_) {

@@ -97,7 +97,7 @@ private:
              StepDiagnostics& d, long step);
   int apply_collisions(CoupledState& s) const;
   /// Returns the largest shift applied [m].
-  double shift_fluid_particles(CoupledState& s) const;
+  double shift_fluid_particles(CoupledState& s, bool sees_membrane) const;
   void wrap_periodic(CoupledState& s) const;
   [[nodiscard]] double min_fluid_pair_distance(const CoupledState& s) const;
 

@@ -143,8 +143,13 @@ TEST(MembraneModel, ReferenceLengthsAndAnglesFromTheFile) {
   EXPECT_NEAR(m.bending.reference_angle_rad.minCoeff(), 2 * pi / 48, 1e-15);
 }
 
-TEST(InitialPacking, RelaxesTheGapsWithoutMovingAnythingAcrossTheMembrane) {
+class InitialPacking : public ::testing::TestWithParam<bool> {};
+
+// Packing counts the membrane as a neighbour whatever shifting_sees_membrane says for the steps
+// (without it the sweeps piled fluid onto the membrane: max |n - n0|/n0 0.27 -> 0.79).
+TEST_P(InitialPacking, RelaxesTheGapsWithoutMovingAnythingAcrossTheMembrane) {
   CaseParameters p;
+  p.shifting_sees_membrane = GetParam();
   const Channel c = make_channel(p);
   const auto shape = shape_of(ellipse(3.8e-6, 1.3e-6, 0.0));
   PlacementReport rep;
@@ -174,3 +179,4 @@ TEST(InitialPacking, RelaxesTheGapsWithoutMovingAnythingAcrossTheMembrane) {
   }
   EXPECT_EQ(s.particles.velocity_m_s, placed.particles.velocity_m_s); // positions only
 }
+INSTANTIATE_TEST_SUITE_P(ShiftingSeesMembrane, InitialPacking, ::testing::Bool());
