@@ -222,6 +222,9 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
 }
 
 namespace {
+/// Largest accepted relative residual of the coupled solve (the direct solve reaches ~3e-11).
+constexpr double max_relative_residual = 1e-6;
+
 /// Preconditioner for Eigen's GMRES: the exact LDL^T factor of an earlier step's matrix.
 class EarlierFactor {
 public:
@@ -261,7 +264,11 @@ void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& r
     gmres.compute(sym);
     x = gmres.solve(b);
     d.iterations = static_cast<int>(gmres.iterations());
-    solved = gmres.info() == Eigen::Success && x.allFinite();
+    // Eigen's GMRES is left-preconditioned: it converges on the preconditioned residual, and
+    // with a stale factor the true one can stay far larger (1.2e-6 near rest, theta0 = 0,
+    // k_B = 2e-9 N). Such a solve is redone with a fresh factor.
+    solved = gmres.info() == Eigen::Success && x.allFinite() &&
+             (sym * x - b).norm() < max_relative_residual * b.norm();
   }
   if (!solved) {
     factor_ = std::make_unique<Factor>();
@@ -278,7 +285,7 @@ void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& r
     ++d.factorisations;
   }
   d.residual = (sym * x - b).norm() / std::max(b.norm(), 1e-300);
-  ensure_numerics(x.allFinite() && d.residual < 1e-6, "coupled solve: relative residual ", d.residual);
+  ensure_numerics(x.allFinite() && d.residual < max_relative_residual, "coupled solve: relative residual ", d.residual);
   d.solve_ms = ms_since(t0);
 }
 
