@@ -14,6 +14,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+# The bounds of test_coupled_conservation.cpp: mean inner density at rest within 0.5 %; local
+# inner |n - n0|/n0 below w(d0)/n0 of the r_e = 2.1 d0 kernel (there computed from the kernel).
+REST_MEAN_DENSITY_BOUND_PERCENT = 0.5
+LOCAL_DENSITY_BOUND = 0.168
+
 
 def read(run_dir):
     with open(f"{run_dir}/angles.csv", newline="") as f:
@@ -43,16 +48,16 @@ def main():
     axes[0].axhline(0, color="k", ls="--", lw=1, label="paper: constant area")
     axes[0].set_ylabel("area drift A/A0 - 1 [%]")
     axes[1].axhline(0, color="k", ls="--", lw=1)
-    for b in (-0.5, 0.5):
-        axes[1].axhline(b, color="r", ls=":", lw=1)
+    for b in (-REST_MEAN_DENSITY_BOUND_PERCENT, REST_MEAN_DENSITY_BOUND_PERCENT):
+        axes[1].axhline(b, color="r", ls=":", lw=1, label="bound at rest" if b > 0 else None)
     axes[1].set_ylabel("inner mean n drift [%]")
     axes[2].set_ylabel("inner max |n - n0|/n0 [1]")
-    axes[2].axhline(0.168, color="r", ls=":", lw=1, label="bound w(d0)/n0")
+    axes[2].axhline(LOCAL_DENSITY_BOUND, color="r", ls=":", lw=1, label="bound w(d0)/n0")
     for ax in axes:
         ax.set_xlabel("t [ms]")
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
-    axes[2].legend(fontsize=7)
+    for ax in axes:
+        ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
 

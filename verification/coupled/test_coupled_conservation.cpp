@@ -78,7 +78,8 @@ double local_density_bound() {
 /// Area within area_bound of its initial value, no fluid particle on the wrong side, the local
 /// density bound, and (at rest, where it is the criterion) the mean inner density within
 /// density_bound of its first-step value. Under shear the mean is printed only: plasma passing
-/// the membrane enters the inner particles' neighbourhoods and moves it by a few 0.1 %.
+/// the membrane and the membrane's own particles enter and leave the inner particles'
+/// neighbourhoods and move it by 0.4-0.5 % (alpha = 1, theta0 = 0) and up to 1.5 % (alpha = 3.5).
 void check_conservation(const std::map<std::string, std::vector<double>>& c, double area_bound, std::size_t steps,
                         std::optional<double> density_bound = std::nullopt) {
   const auto& area = c.at("area_m2");
