@@ -33,11 +33,12 @@ struct CaseParameters {
   long wall_layers = 4;
   double re_viscosity_over_d0 = 3.1;
   double re_pressure_over_d0 = 2.1;
-  double safe_distance_over_d0 = 0.6;
+  double safe_distance_over_d0 = 0.8;     ///< plasma lattice sites nearer the membrane stay empty
+  double inner_min_distance_over_d0 = 0.5; ///< inner sites nearer the membrane are never used
   long packing_iterations = 300;          ///< initial particle packing sweeps (0 = off)
   double courant = 1.0;
-  double dt_max_s = 4.0e-5;
-  long refactor_every_steps = 10;        ///< upper bound of the time step (walls at rest)
+  double dt_max_s = 4.0e-5;             ///< upper bound of the time step (walls at rest)
+  long refactor_every_steps = 10;
   // Coupled solve (see coupled_step.hpp)
   bool area_constraint = true;
   std::string spring_hessian = "gauss_newton"; ///< implicit spring stiffness, see implicit_springs.hpp

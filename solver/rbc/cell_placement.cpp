@@ -4,6 +4,7 @@
 #include "solver/membrane/polygon.hpp"
 #include "solver/rbc/cell_measurement.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -23,8 +24,8 @@ std::string PlacementReport::text() const {
   std::ostringstream os;
   os << "placement: " << plasma << " plasma, " << inner << " inner fluid, " << membrane << " membrane, " << wall
      << " wall, " << dummy << " dummy particles; " << removed
-     << " lattice particles removed near the membrane; closest fluid particle to the membrane "
-     << closest_fluid_to_membrane_m << " m";
+     << " lattice particles removed near the membrane (the cell's area holds " << inner_target
+     << " inner particles); closest fluid particle to the membrane " << closest_fluid_to_membrane_m << " m";
   return os.str();
 }
 
@@ -77,30 +78,57 @@ CoupledState place_cell(const CaseParameters& p, const Channel& channel, const m
           "the cell (length ", cell.row(0).maxCoeff() - cell.row(0).minCoeff(),
           " m) does not fit in the periodic length: channel_length_m = ", channel.length_m);
 
-  const double safe = p.safe_distance_over_d0 * d0;
+  // Lattice sites, minus those within the safe distance of a membrane particle.
+  struct Site {
+    Eigen::Vector2d x;
+    double distance_m; ///< to the nearest membrane particle
+    bool inner;
+    bool kept;
+  };
+  report = PlacementReport{};
+  std::vector<Site> sites;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector2d x((i + 0.5) * d0, (j + 0.5) * d0);
+      const double dist = (cell.colwise() - x).colwise().norm().minCoeff();
+      sites.push_back({x, dist, inside_polygon(cell, x), false});
+    }
+  // Plasma: every site beyond the safe distance.
+  for (Site& site : sites)
+    if (!site.inner) site.kept = site.distance_m >= p.safe_distance_over_d0 * d0;
+  // Inner fluid: its area's share of sites, the farthest from the membrane. Each particle stands
+  // for d0^2 and the membrane's line for a band d0 wide centred on the polygon (P/d0 sites, about
+  // one per membrane particle). A fixed distance cut leaves a shape-dependent surplus or deficit,
+  // which the number density reads as compression or expansion of the inner fluid from t = 0 on.
+  const double band_m2 = 0.5 * membrane::perimeter(cell) * d0;
+  report.inner_target = static_cast<int>(std::lround((membrane::signed_area(cell) - band_m2) / (d0 * d0)));
+  std::vector<std::size_t> inner_sites;
+  for (std::size_t k = 0; k < sites.size(); ++k)
+    if (sites[k].inner && sites[k].distance_m >= p.inner_min_distance_over_d0 * d0) inner_sites.push_back(k);
+  // Farthest first; ties by lattice order, so the placement is deterministic.
+  std::stable_sort(inner_sites.begin(), inner_sites.end(),
+                   [&](std::size_t a, std::size_t b) { return sites[a].distance_m > sites[b].distance_m; });
+  const auto keep = std::min(inner_sites.size(), static_cast<std::size_t>(std::max(report.inner_target, 0)));
+  for (std::size_t k = 0; k < keep; ++k) sites[inner_sites[k]].kept = true;
+
   const double mu_out = p.mu_out_Pa_s, mu_in = mu_in_Pa_s(p);
   std::vector<Eigen::Vector2d> pos;
   std::vector<ParticleType> type;
   std::vector<Phase> phase;
   std::vector<double> mu;
-  report = PlacementReport{};
   report.closest_fluid_to_membrane_m = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const Eigen::Vector2d x((i + 0.5) * d0, (j + 0.5) * d0);
-      const double dist = (cell.colwise() - x).colwise().norm().minCoeff();
-      if (dist < safe) {
-        ++report.removed;
-        continue;
-      }
-      report.closest_fluid_to_membrane_m = std::min(report.closest_fluid_to_membrane_m, dist);
-      const bool in = inside_polygon(cell, x);
-      pos.push_back(x);
-      type.push_back(ParticleType::fluid);
-      phase.push_back(in ? Phase::inner : Phase::plasma);
-      mu.push_back(in ? mu_in : mu_out);
-      ++(in ? report.inner : report.plasma);
+  for (const Site& site : sites) {
+    if (!site.kept) {
+      ++report.removed;
+      continue;
     }
+    report.closest_fluid_to_membrane_m = std::min(report.closest_fluid_to_membrane_m, site.distance_m);
+    pos.push_back(site.x);
+    type.push_back(ParticleType::fluid);
+    phase.push_back(site.inner ? Phase::inner : Phase::plasma);
+    mu.push_back(site.inner ? mu_in : mu_out);
+    ++(site.inner ? report.inner : report.plasma);
+  }
   CoupledState s;
   for (Eigen::Index k = 0; k < cell.cols(); ++k) {
     s.membrane.push_back(static_cast<int>(pos.size()));

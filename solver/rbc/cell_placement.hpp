@@ -1,7 +1,9 @@
 #pragma once
 // Cell placement (Sec. II C, Fig. 1(c)): the shape polygon centred in the channel on a square
 // lattice of spacing d0; lattice particles inside the membrane become inner fluid (mu_in),
-// outside plasma (mu_out); none is kept closer than a safe distance to a membrane particle.
+// outside plasma (mu_out). Plasma sites closer than a safe distance to a membrane particle stay
+// empty; the inner fluid keeps as many sites as the cell's area holds, the farthest from the
+// membrane, so its mean number density starts at n0 whatever the shape.
 #include "solver/membrane/shape_file.hpp"
 #include "solver/rbc/case_parameters.hpp"
 #include "solver/rbc/coupled_state.hpp"
@@ -16,7 +18,8 @@ struct PlacementReport {
   int membrane = 0;
   int wall = 0;            ///< wall particles with a pressure unknown
   int dummy = 0;           ///< deeper wall layers (number density and viscosity only)
-  int removed = 0;         ///< lattice fluid particles dropped for being too close to the membrane
+  int removed = 0;         ///< lattice sites left empty next to the membrane
+  int inner_target = 0;    ///< inner particles the cell's area holds: (A - P d0/2)/d0^2
   double closest_fluid_to_membrane_m = 0.0;
   [[nodiscard]] std::string text() const;
 };

@@ -86,7 +86,7 @@ TEST(CellPlacement, CountsPhasesAndSafeDistance) {
   EXPECT_EQ(rep.wall, 2 * 2 * 50);
   EXPECT_EQ(rep.dummy, 2 * 2 * 50);
   EXPECT_EQ(s.particles.size(), rep.plasma + rep.inner + rep.membrane + rep.wall + rep.dummy);
-  EXPECT_GE(rep.closest_fluid_to_membrane_m, p.safe_distance_over_d0 * p.d0_m);
+  EXPECT_GE(rep.closest_fluid_to_membrane_m, p.inner_min_distance_over_d0 * p.d0_m);
   const double area = pi * 3.8e-6 * 1.3e-6;
   EXPECT_LE(rep.inner, area / (p.d0_m * p.d0_m));
   EXPECT_GE(rep.inner, area / (p.d0_m * p.d0_m) - rep.removed);
@@ -141,6 +141,38 @@ TEST(MembraneModel, ReferenceLengthsAndAnglesFromTheFile) {
   m = make_membrane_model(p, shape);
   EXPECT_NEAR(m.bending.reference_angle_rad.maxCoeff(), 2 * pi / 48, 1e-15);
   EXPECT_NEAR(m.bending.reference_angle_rad.minCoeff(), 2 * pi / 48, 1e-15);
+}
+
+// The inner fluid keeps its area's share of lattice sites, the membrane's line taking a band d0
+// wide, whatever the plasma's safe distance; a fixed cut would keep 76 inner sites of this
+// ellipse at 0.6 d0 and 64 at 0.8 d0, against the 75 its area holds.
+TEST(CellPlacement, InnerFluidMatchesTheCellsArea) {
+  CaseParameters p;
+  const Channel c = make_channel(p);
+  const auto r = ellipse(3.8e-6, 1.3e-6, 0.0);
+  const auto shape = shape_of(r);
+  const double band = 0.5 * rbc::membrane::perimeter(r) * p.d0_m;
+  const long target = std::lround((rbc::membrane::signed_area(r) - band) / (p.d0_m * p.d0_m));
+  for (const double safe : {0.6, 0.8}) {
+    p.safe_distance_over_d0 = safe;
+    PlacementReport rep;
+    const CoupledState s = place_cell(p, c, shape, rep);
+    EXPECT_EQ(rep.inner_target, target);
+    EXPECT_EQ(rep.inner, target) << "safe distance " << safe;
+    // Plasma keeps the safe distance; the inner fluid only the floor.
+    const auto cell = s.membrane_positions(c.length_m);
+    for (int i = 0; i < s.particles.size(); ++i) {
+      if (s.particles.type[static_cast<std::size_t>(i)] != rbc::mps::ParticleType::fluid) continue;
+      const double d = (cell.colwise() - s.particles.position_m.col(i)).colwise().norm().minCoeff();
+      const bool inner = s.particles.phase[static_cast<std::size_t>(i)] == rbc::mps::Phase::inner;
+      EXPECT_GE(d, (inner ? p.inner_min_distance_over_d0 : safe) * p.d0_m) << "particle " << i;
+    }
+  }
+  // A floor that leaves too few sites keeps them all and no more.
+  p.inner_min_distance_over_d0 = 0.95;
+  PlacementReport sparse;
+  place_cell(p, c, shape, sparse);
+  EXPECT_LT(sparse.inner, target);
 }
 
 class InitialPacking : public ::testing::TestWithParam<bool> {};
