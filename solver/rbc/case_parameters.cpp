@@ -71,14 +71,18 @@ std::vector<KeyInfo> make_table() {
   t.push_back(real("re_pressure_over_d0", "1", &P::re_pressure_over_d0, 1.5, 4.5, false,
                    "influence radius of number density, gradient and pressure Laplacian / d0"));
   t.push_back(real("safe_distance_over_d0", "1", &P::safe_distance_over_d0, 0.0, 1.0, false,
-                   "plasma lattice sites closer than this to a membrane particle stay empty. 0.8 leaves the "
-                   "plasma next to the membrane at n0 (-1.4 % mean within 1.2 d0); 0.6 left it at +0.8 % and "
-                   "held the stiff cell (alpha = 1, Ca_B = 0.05) from tumbling"));
+                   "plasma lattice sites closer than this many d0 to a membrane particle stay empty. For the "
+                   "biconcave cell at d0 = 0.4 um, 0.8 leaves the packed plasma within 1.2 d0 of the membrane "
+                   "near n0 (mean -1.4 %); 0.6 left it at +0.8 % and held the stiff cell (alpha = 1, "
+                   "Ca_B = 0.05) from tumbling"));
   t.push_back(real("inner_min_distance_over_d0", "1", &P::inner_min_distance_over_d0, 0.0, 1.0, false,
-                   "the inner fluid keeps the (A - P d0/2)/d0^2 lattice sites farthest from the membrane (its "
-                   "area's share, the membrane's line taking a band d0 wide), never one closer than this. A fixed "
-                   "cut gives a shape-dependent mean inner n: +4.4 % for the biconcave cell at 0.6 d0, -15 % "
-                   "for a 3.8 x 1.3 um ellipse at 0.8 d0"));
+                   "the inner fluid takes its area's share of lattice sites, (A - P d0/2)/d0^2 with A and P "
+                   "the shape polygon's enclosed area and perimeter (the membrane's line counts as a band d0 "
+                   "wide), the sites farthest from the membrane first, sites at equal distance together, none "
+                   "closer than this many d0 (if too few clear it, all that do are used and the log warns). A "
+                   "fixed cut gives a shape-dependent count: 104 for the biconcave cell at 0.6 d0 (share "
+                   "99.8; mean n +4.4 % after packing), 64 for an ellipse of semi-axes 3.8 and 1.3 um at "
+                   "0.8 d0 (share 75.5), both at d0 = 0.4 um"));
   t.push_back(integer("packing_iterations", "1", &P::packing_iterations, 0, 1e5,
                       "sweeps of initial particle packing (shifting with the membrane and walls frozen, no "
                       "particle allowed across the membrane) before t = 0, so the run starts from a relaxed "

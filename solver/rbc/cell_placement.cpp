@@ -24,8 +24,12 @@ std::string PlacementReport::text() const {
   std::ostringstream os;
   os << "placement: " << plasma << " plasma, " << inner << " inner fluid, " << membrane << " membrane, " << wall
      << " wall, " << dummy << " dummy particles; " << removed
-     << " lattice particles removed near the membrane (the cell's area holds " << inner_target
-     << " inner particles); closest fluid particle to the membrane " << closest_fluid_to_membrane_m << " m";
+     << " lattice sites left empty near the membrane (the cell's area holds " << inner_share
+     << " inner particles)";
+  if (std::abs(inner - inner_share) > 1.0)
+    os << "; WARNING: the inner count is " << inner << ", more than one particle off its area's share "
+       << "(sites tied in distance, or too few clear inner_min_distance_over_d0)";
+  os << "; closest fluid particle to the membrane " << closest_fluid_to_membrane_m << " m";
   return os.str();
 }
 
@@ -78,10 +82,14 @@ CoupledState place_cell(const CaseParameters& p, const Channel& channel, const m
           "the cell (length ", cell.row(0).maxCoeff() - cell.row(0).minCoeff(),
           " m) does not fit in the periodic length: channel_length_m = ", channel.length_m);
 
-  // Lattice sites, minus those within the safe distance of a membrane particle.
+  const double area_m2 = membrane::signed_area(cell);
+  require(area_m2 > 0, "the cell polygon is clockwise or degenerate (signed area ", area_m2,
+          " m^2): the membrane must run counter-clockwise");
+
+  // Every lattice site with its distance to the nearest membrane particle.
   struct Site {
     Eigen::Vector2d x;
-    double distance_m; ///< to the nearest membrane particle
+    double distance_m;
     bool inner;
     bool kept;
   };
@@ -101,15 +109,29 @@ CoupledState place_cell(const CaseParameters& p, const Channel& channel, const m
   // one per membrane particle). A fixed distance cut leaves a shape-dependent surplus or deficit,
   // which the number density reads as compression or expansion of the inner fluid from t = 0 on.
   const double band_m2 = 0.5 * membrane::perimeter(cell) * d0;
-  report.inner_target = static_cast<int>(std::lround((membrane::signed_area(cell) - band_m2) / (d0 * d0)));
+  report.inner_share = (area_m2 - band_m2) / (d0 * d0);
   std::vector<std::size_t> inner_sites;
   for (std::size_t k = 0; k < sites.size(); ++k)
     if (sites[k].inner && sites[k].distance_m >= p.inner_min_distance_over_d0 * d0) inner_sites.push_back(k);
-  // Farthest first; ties by lattice order, so the placement is deterministic.
   std::stable_sort(inner_sites.begin(), inner_sites.end(),
                    [&](std::size_t a, std::size_t b) { return sites[a].distance_m > sites[b].distance_m; });
-  const auto keep = std::min(inner_sites.size(), static_cast<std::size_t>(std::max(report.inner_target, 0)));
-  for (std::size_t k = 0; k < keep; ++k) sites[inner_sites[k]].kept = true;
+  // Sites at the same distance (mirror images in a symmetric cell) are kept or dropped together:
+  // splitting such a group would start the run lopsided, on the strength of the shape file's last
+  // digits. A group is taken while that brings the count closer to the share.
+  const double same_distance_m = 1e-6 * d0;
+  std::size_t kept = 0;
+  while (kept < inner_sites.size()) {
+    std::size_t end = kept + 1;
+    while (end < inner_sites.size() &&
+           sites[inner_sites[kept]].distance_m - sites[inner_sites[end]].distance_m < same_distance_m)
+      ++end;
+    if (static_cast<double>(kept) + 0.5 * static_cast<double>(end - kept) > report.inner_share) break;
+    for (std::size_t k = kept; k < end; ++k) sites[inner_sites[k]].kept = true;
+    kept = end;
+  }
+  require(kept > 0, "no inner fluid particle: the cell's area holds ", report.inner_share, " sites of d0_m = ", d0,
+          " but none lies at least inner_min_distance_over_d0 = ", p.inner_min_distance_over_d0,
+          " spacings from the membrane");
 
   const double mu_out = p.mu_out_Pa_s, mu_in = mu_in_Pa_s(p);
   std::vector<Eigen::Vector2d> pos;

@@ -2,8 +2,9 @@
 // Cell placement (Sec. II C, Fig. 1(c)): the shape polygon centred in the channel on a square
 // lattice of spacing d0; lattice particles inside the membrane become inner fluid (mu_in),
 // outside plasma (mu_out). Plasma sites closer than a safe distance to a membrane particle stay
-// empty; the inner fluid keeps as many sites as the cell's area holds, the farthest from the
-// membrane, so its mean number density starts at n0 whatever the shape.
+// empty; the inner fluid takes as many sites as the cell's area holds, the farthest from the
+// membrane (sites at equal distance together), so its mean number density starts near n0
+// whatever the shape.
 #include "solver/membrane/shape_file.hpp"
 #include "solver/rbc/case_parameters.hpp"
 #include "solver/rbc/coupled_state.hpp"
@@ -19,7 +20,7 @@ struct PlacementReport {
   int wall = 0;            ///< wall particles with a pressure unknown
   int dummy = 0;           ///< deeper wall layers (number density and viscosity only)
   int removed = 0;         ///< lattice sites left empty next to the membrane
-  int inner_target = 0;    ///< inner particles the cell's area holds: (A - P d0/2)/d0^2
+  double inner_share = 0;  ///< inner particles the cell's area holds, (A - P d0/2)/d0^2 (not rounded)
   double closest_fluid_to_membrane_m = 0.0;
   [[nodiscard]] std::string text() const;
 };

@@ -370,7 +370,7 @@ double CoupledStep::min_fluid_pair_distance(const CoupledState& s) const {
 std::string PackingReport::text() const {
   std::ostringstream os;
   os << "initial packing: " << iterations << " sweeps; inner-fluid max |n - n0|/n0 " << inner_max_deviation_before
-     << " -> " << inner_max_deviation_after << ", closest pair with a fluid particle " << min_pair_distance_before_m << " -> "
+     << " -> " << inner_max_deviation_after << " (mean " << inner_mean_deviation_after << "), closest pair with a fluid particle " << min_pair_distance_before_m << " -> "
      << min_pair_distance_after_m << " m, largest shift in the last sweep " << largest_last_shift_m << " m, "
      << refused_moves << " shifts refused at the membrane or a wall";
   return os.str();
@@ -406,6 +406,7 @@ PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
   }
   compute_number_density(s, d);
   r.inner_max_deviation_after = d.inner_density_max_deviation;
+  r.inner_mean_deviation_after = d.inner_density_mean_deviation;
   r.min_pair_distance_after_m = min_fluid_pair_distance(s);
   return r;
 }

@@ -50,6 +50,7 @@ struct PackingReport {
   double largest_last_shift_m = 0;     ///< largest shift computed in the last sweep (applied or refused)
   double inner_max_deviation_before = 0; ///< max |n - n0|/n0 of inner fluid before packing
   double inner_max_deviation_after = 0;
+  double inner_mean_deviation_after = 0; ///< mean (n - n0)/n0 of inner fluid after packing
   double min_pair_distance_before_m = 0, min_pair_distance_after_m = 0; ///< pairs with a fluid particle
   int refused_moves = 0;               ///< shifts not applied because they crossed the membrane or a wall
   [[nodiscard]] std::string text() const;

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -145,40 +146,126 @@ TEST(MembraneModel, ReferenceLengthsAndAnglesFromTheFile) {
 
 // The inner fluid keeps its area's share of lattice sites, the membrane's line taking a band d0
 // wide, whatever the plasma's safe distance; a fixed cut would keep 76 inner sites of this
-// ellipse at 0.6 d0 and 64 at 0.8 d0, against the 75 its area holds.
-TEST(CellPlacement, InnerFluidMatchesTheCellsArea) {
+// ellipse at 0.6 d0 and 64 at 0.8 d0, against the 75.5 its area holds.
+struct LatticeSite {
+  Eigen::Vector2d x;
+  double distance_m;
+  bool inside;
+};
+std::vector<LatticeSite> lattice_sites(const Channel& c, const Eigen::Matrix2Xd& cell) {
+  std::vector<LatticeSite> sites;
+  const int nx = static_cast<int>(std::lround(c.length_m / c.d0_m)), ny = static_cast<int>(std::lround(c.height_m / c.d0_m));
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector2d x((i + 0.5) * c.d0_m, (j + 0.5) * c.d0_m);
+      sites.push_back({x, (cell.colwise() - x).colwise().norm().minCoeff(), inside_polygon(cell, x)});
+    }
+  return sites;
+}
+
+TEST(CellPlacement, InnerFluidTakesItsAreasShareFarthestFromTheMembrane) {
   CaseParameters p;
   const Channel c = make_channel(p);
   const auto r = ellipse(3.8e-6, 1.3e-6, 0.0);
   const auto shape = shape_of(r);
   const double band = 0.5 * rbc::membrane::perimeter(r) * p.d0_m;
-  const long target = std::lround((rbc::membrane::signed_area(r) - band) / (p.d0_m * p.d0_m));
+  const double share = (rbc::membrane::signed_area(r) - band) / (p.d0_m * p.d0_m);
   for (const double safe : {0.6, 0.8}) {
     p.safe_distance_over_d0 = safe;
     PlacementReport rep;
     const CoupledState s = place_cell(p, c, shape, rep);
-    EXPECT_EQ(rep.inner_target, target);
-    EXPECT_EQ(rep.inner, target) << "safe distance " << safe;
-    // Plasma keeps the safe distance; the inner fluid only the floor.
+    EXPECT_NEAR(rep.inner_share, share, 1e-9);
+    // 72 sites lie beyond 0.65 d0, then 4 mirror images at 0.6406 d0: taking all four (76) is
+    // nearer the share (75.5) than taking none (72).
+    EXPECT_EQ(rep.inner, 76) << "safe distance " << safe;
     const auto cell = s.membrane_positions(c.length_m);
+    double nearest_inner = 1e9;
+    std::vector<Eigen::Vector2d> inner;
     for (int i = 0; i < s.particles.size(); ++i) {
       if (s.particles.type[static_cast<std::size_t>(i)] != rbc::mps::ParticleType::fluid) continue;
-      const double d = (cell.colwise() - s.particles.position_m.col(i)).colwise().norm().minCoeff();
-      const bool inner = s.particles.phase[static_cast<std::size_t>(i)] == rbc::mps::Phase::inner;
-      EXPECT_GE(d, (inner ? p.inner_min_distance_over_d0 : safe) * p.d0_m) << "particle " << i;
+      const Eigen::Vector2d x = s.particles.position_m.col(i);
+      const double d = (cell.colwise() - x).colwise().norm().minCoeff();
+      if (s.particles.phase[static_cast<std::size_t>(i)] == rbc::mps::Phase::inner) {
+        nearest_inner = std::min(nearest_inner, d);
+        inner.push_back(x);
+      }
     }
+    // Farthest first: every inside site left empty is nearer the membrane than every inner particle.
+    int outside_kept = 0;
+    for (const auto& site : lattice_sites(c, cell)) {
+      if (!site.inside) {
+        outside_kept += site.distance_m >= safe * p.d0_m;
+        continue;
+      }
+      const bool used = std::any_of(inner.begin(), inner.end(), [&](const Eigen::Vector2d& x) { return x == site.x; });
+      if (!used) {
+        EXPECT_LT(site.distance_m, nearest_inner) << "empty inside site at " << site.x.transpose();
+      }
+    }
+    EXPECT_GE(nearest_inner, p.inner_min_distance_over_d0 * p.d0_m);
+    // Plasma: exactly the outside sites beyond the safe distance.
+    EXPECT_EQ(rep.plasma, outside_kept) << "safe distance " << safe;
+    // The ellipse is centred on a lattice vertex, so the inner fluid is mirror-symmetric.
+    const Eigen::Vector2d centre(c.length_m / 2, c.height_m / 2);
+    for (const auto& x : inner)
+      for (const Eigen::Vector2d& m : {Eigen::Vector2d(2 * centre.x() - x.x(), x.y()), Eigen::Vector2d(x.x(), 2 * centre.y() - x.y())})
+        EXPECT_TRUE(std::any_of(inner.begin(), inner.end(), [&](const Eigen::Vector2d& y) { return (y - m).norm() < 1e-12; }))
+            << "no mirror image of the inner particle at " << x.transpose();
   }
-  // A floor that leaves too few sites keeps them all and no more.
+  // A floor that leaves too few sites keeps every site that clears it.
   p.inner_min_distance_over_d0 = 0.95;
   PlacementReport sparse;
-  place_cell(p, c, shape, sparse);
-  EXPECT_LT(sparse.inner, target);
+  const CoupledState s = place_cell(p, c, shape, sparse);
+  int clear = 0;
+  for (const auto& site : lattice_sites(c, s.membrane_positions(c.length_m)))
+    clear += site.inside && site.distance_m >= 0.95 * p.d0_m;
+  EXPECT_LT(clear, share);
+  EXPECT_EQ(sparse.inner, clear);
+  EXPECT_NE(sparse.text().find("WARNING"), std::string::npos);
+  // A floor that leaves none is an input error naming the key.
+  p.inner_min_distance_over_d0 = 1.0;
+  const auto small = shape_of(ellipse(0.6e-6, 0.5e-6, 0.0, 12)); // no site 1 d0 from its membrane
+  try {
+    place_cell(p, c, small, sparse);
+    ADD_FAILURE() << "a cell without inner sites was accepted";
+  } catch (const rbc::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("inner_min_distance_over_d0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CellPlacement, ClockwisePolygonIsRefused) {
+  CaseParameters p;
+  const Channel c = make_channel(p);
+  Eigen::Matrix2Xd r = ellipse(3.8e-6, 1.3e-6, 0.0);
+  r = r.rowwise().reverse().eval();
+  PlacementReport rep;
+  EXPECT_THROW(place_cell(p, c, shape_of(r), rep), rbc::InputError);
+}
+
+// What the share is for: after packing, the inner fluid's mean number density sits at n0
+// (measured +1.5 % with 76 particles for a share of 75.5), where a fixed cut at 0.8 d0 (64
+// particles) leaves it 15 % low.
+TEST(PackedPlacement, AreasShareStartsTheInnerFluidAtN0) {
+  CaseParameters p;
+  const Channel c = make_channel(p);
+  const auto shape = shape_of(ellipse(3.8e-6, 1.3e-6, 0.0));
+  const MembraneModel model = make_membrane_model(p, shape);
+  const auto packed_mean_deviation = [&](const CaseParameters& q) {
+    PlacementReport rep;
+    CoupledState s = place_cell(q, c, shape, rep);
+    CoupledStep step(q, c, model);
+    return step.pack(s, 300).inner_mean_deviation_after;
+  };
+  EXPECT_LT(std::abs(packed_mean_deviation(p)), 0.02);
+  CaseParameters fixed_cut = p;
+  fixed_cut.inner_min_distance_over_d0 = 0.8;
+  EXPECT_LT(packed_mean_deviation(fixed_cut), -0.10);
 }
 
 class InitialPacking : public ::testing::TestWithParam<bool> {};
 
 // Packing counts the membrane as a neighbour whatever shifting_sees_membrane says for the steps
-// (without it the sweeps piled fluid onto the membrane: max |n - n0|/n0 0.27 -> 0.79).
+// (without it the sweeps piled fluid onto the old placement's fluid: max |n - n0|/n0 0.27 -> 0.79).
 TEST_P(InitialPacking, RelaxesTheGapsWithoutMovingAnythingAcrossTheMembrane) {
   CaseParameters p;
   p.shifting_sees_membrane = GetParam();
@@ -190,8 +277,8 @@ TEST_P(InitialPacking, RelaxesTheGapsWithoutMovingAnythingAcrossTheMembrane) {
   const MembraneModel model = make_membrane_model(p, shape);
   CoupledStep step(p, c, model);
   const PackingReport r = step.pack(s, 300);
-  // The removal near the membrane leaves inner particles with n far from n0 and close pairs:
-  // packing must relax both, and converge (tiny last shifts).
+  // The sites left empty next to the membrane leave inner particles with n far from n0 and
+  // close pairs: packing must relax both, and converge (tiny last shifts).
   EXPECT_GT(r.inner_max_deviation_before, 0.2);
   EXPECT_LT(r.inner_max_deviation_after, 0.5 * r.inner_max_deviation_before);
   EXPECT_GT(r.min_pair_distance_after_m, r.min_pair_distance_before_m);
