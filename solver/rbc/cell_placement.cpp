@@ -41,6 +41,58 @@ int whole_multiple(double length, double d0, const char* key) {
           " must be a whole multiple (>= 8) of d0_m = ", d0, " (got ", n, " spacings)");
   return static_cast<int>(rounded);
 }
+
+struct Site {
+  Eigen::Vector2d x;
+  double distance_m; ///< to the nearest membrane particle
+  bool inner;
+  bool kept;
+};
+
+// Every lattice site with its distance to the nearest membrane particle, and whether it gets a
+// fluid particle. Sets inner_share to the inner particles the cell's area holds.
+std::vector<Site> choose_fluid_sites(const CaseParameters& p, const Eigen::Matrix2Xd& cell, double area_m2, int nx,
+                                     int ny, double d0, double& inner_share) {
+  std::vector<Site> sites;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector2d x((i + 0.5) * d0, (j + 0.5) * d0);
+      const double dist = (cell.colwise() - x).colwise().norm().minCoeff();
+      sites.push_back({x, dist, inside_polygon(cell, x), false});
+    }
+  // Plasma: every site beyond the safe distance.
+  for (Site& site : sites)
+    if (!site.inner) site.kept = site.distance_m >= p.safe_distance_over_d0 * d0;
+  // Inner fluid: its area's share of sites, the farthest from the membrane. Each particle stands
+  // for d0^2 and the membrane's line for a band d0 wide centred on the polygon (P/d0 sites, about
+  // one per membrane particle). A fixed distance cut leaves a shape-dependent surplus or deficit,
+  // which the number density reads as compression or expansion of the inner fluid from t = 0 on.
+  const double band_m2 = 0.5 * membrane::perimeter(cell) * d0;
+  inner_share = (area_m2 - band_m2) / (d0 * d0);
+  std::vector<std::size_t> inner_sites;
+  for (std::size_t k = 0; k < sites.size(); ++k)
+    if (sites[k].inner && sites[k].distance_m >= p.inner_min_distance_over_d0 * d0) inner_sites.push_back(k);
+  std::stable_sort(inner_sites.begin(), inner_sites.end(),
+                   [&](std::size_t a, std::size_t b) { return sites[a].distance_m > sites[b].distance_m; });
+  // Sites at the same distance (mirror images in a symmetric cell) are kept or dropped together:
+  // splitting such a group would start the run lopsided, on the strength of the shape file's last
+  // digits. A group is taken while that brings the count closer to the share.
+  const double same_distance_m = 1e-6 * d0;
+  std::size_t kept = 0;
+  while (kept < inner_sites.size()) {
+    std::size_t end = kept + 1;
+    while (end < inner_sites.size() &&
+           sites[inner_sites[kept]].distance_m - sites[inner_sites[end]].distance_m < same_distance_m)
+      ++end;
+    if (static_cast<double>(kept) + 0.5 * static_cast<double>(end - kept) > inner_share) break;
+    for (std::size_t k = kept; k < end; ++k) sites[inner_sites[k]].kept = true;
+    kept = end;
+  }
+  require(kept > 0, "no inner fluid particle: the cell's area holds ", inner_share, " sites of d0_m = ", d0,
+          " but none lies at least inner_min_distance_over_d0 = ", p.inner_min_distance_over_d0,
+          " spacings from the membrane");
+  return sites;
+}
 } // namespace
 
 Channel make_channel(const CaseParameters& p) {
@@ -86,52 +138,8 @@ CoupledState place_cell(const CaseParameters& p, const Channel& channel, const m
   require(area_m2 > 0, "the cell polygon is clockwise or degenerate (signed area ", area_m2,
           " m^2): the membrane must run counter-clockwise");
 
-  // Every lattice site with its distance to the nearest membrane particle.
-  struct Site {
-    Eigen::Vector2d x;
-    double distance_m;
-    bool inner;
-    bool kept;
-  };
   report = PlacementReport{};
-  std::vector<Site> sites;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const Eigen::Vector2d x((i + 0.5) * d0, (j + 0.5) * d0);
-      const double dist = (cell.colwise() - x).colwise().norm().minCoeff();
-      sites.push_back({x, dist, inside_polygon(cell, x), false});
-    }
-  // Plasma: every site beyond the safe distance.
-  for (Site& site : sites)
-    if (!site.inner) site.kept = site.distance_m >= p.safe_distance_over_d0 * d0;
-  // Inner fluid: its area's share of sites, the farthest from the membrane. Each particle stands
-  // for d0^2 and the membrane's line for a band d0 wide centred on the polygon (P/d0 sites, about
-  // one per membrane particle). A fixed distance cut leaves a shape-dependent surplus or deficit,
-  // which the number density reads as compression or expansion of the inner fluid from t = 0 on.
-  const double band_m2 = 0.5 * membrane::perimeter(cell) * d0;
-  report.inner_share = (area_m2 - band_m2) / (d0 * d0);
-  std::vector<std::size_t> inner_sites;
-  for (std::size_t k = 0; k < sites.size(); ++k)
-    if (sites[k].inner && sites[k].distance_m >= p.inner_min_distance_over_d0 * d0) inner_sites.push_back(k);
-  std::stable_sort(inner_sites.begin(), inner_sites.end(),
-                   [&](std::size_t a, std::size_t b) { return sites[a].distance_m > sites[b].distance_m; });
-  // Sites at the same distance (mirror images in a symmetric cell) are kept or dropped together:
-  // splitting such a group would start the run lopsided, on the strength of the shape file's last
-  // digits. A group is taken while that brings the count closer to the share.
-  const double same_distance_m = 1e-6 * d0;
-  std::size_t kept = 0;
-  while (kept < inner_sites.size()) {
-    std::size_t end = kept + 1;
-    while (end < inner_sites.size() &&
-           sites[inner_sites[kept]].distance_m - sites[inner_sites[end]].distance_m < same_distance_m)
-      ++end;
-    if (static_cast<double>(kept) + 0.5 * static_cast<double>(end - kept) > report.inner_share) break;
-    for (std::size_t k = kept; k < end; ++k) sites[inner_sites[k]].kept = true;
-    kept = end;
-  }
-  require(kept > 0, "no inner fluid particle: the cell's area holds ", report.inner_share, " sites of d0_m = ", d0,
-          " but none lies at least inner_min_distance_over_d0 = ", p.inner_min_distance_over_d0,
-          " spacings from the membrane");
+  const std::vector<Site> sites = choose_fluid_sites(p, cell, area_m2, nx, ny, d0, report.inner_share);
 
   const double mu_out = p.mu_out_Pa_s, mu_in = mu_in_Pa_s(p);
   std::vector<Eigen::Vector2d> pos;
