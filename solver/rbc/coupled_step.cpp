@@ -370,8 +370,9 @@ double CoupledStep::min_fluid_pair_distance(const CoupledState& s) const {
 std::string PackingReport::text() const {
   std::ostringstream os;
   os << "initial packing: " << iterations << " sweeps; inner-fluid max |n - n0|/n0 " << inner_max_deviation_before
-     << " -> " << inner_max_deviation_after << " (mean " << inner_mean_deviation_after << "), closest pair with a fluid particle " << min_pair_distance_before_m << " -> "
-     << min_pair_distance_after_m << " m, largest shift in the last sweep " << largest_last_shift_m << " m, "
+     << " -> " << inner_max_deviation_after << " (mean " << inner_mean_deviation_after
+     << "), closest pair with a fluid particle " << min_pair_distance_before_m << " -> " << min_pair_distance_after_m
+     << " m, largest shift in the last sweep " << largest_last_shift_m << " m, "
      << refused_moves << " shifts refused at the membrane or a wall";
   return os.str();
 }

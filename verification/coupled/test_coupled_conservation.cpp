@@ -79,7 +79,8 @@ double local_density_bound() {
 /// density bound, and (at rest, where it is the criterion) the mean inner density within
 /// density_bound of its first-step value. Under shear the mean is printed only: plasma passing
 /// the membrane and the membrane's own particles enter and leave the inner particles'
-/// neighbourhoods and move it by 0.4-0.5 % (alpha = 1, theta0 = 0) and up to 1.5 % (alpha = 3.5).
+/// neighbourhoods and move it by up to 0.6 % (theta0 = 0, Ca_B = 0.5) and 2.2 % (alpha = 3.5,
+/// Ca_B = 5) over gamma_t = 200 (full-length runs of 2026-12-14).
 void check_conservation(const std::map<std::string, std::vector<double>>& c, double area_bound, std::size_t steps,
                         std::optional<double> density_bound = std::nullopt) {
   const auto& area = c.at("area_m2");

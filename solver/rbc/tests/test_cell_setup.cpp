@@ -265,7 +265,8 @@ TEST(PackedPlacement, AreasShareStartsTheInnerFluidAtN0) {
 class InitialPacking : public ::testing::TestWithParam<bool> {};
 
 // Packing counts the membrane as a neighbour whatever shifting_sees_membrane says for the steps
-// (without it the sweeps piled fluid onto the old placement's fluid: max |n - n0|/n0 0.27 -> 0.79).
+// (without it the sweeps piled fluid onto the membrane: max |n - n0|/n0 0.27 -> 0.79, measured
+// with the fixed 0.6 d0 cut of the placement before 2026-12-14).
 TEST_P(InitialPacking, RelaxesTheGapsWithoutMovingAnythingAcrossTheMembrane) {
   CaseParameters p;
   p.shifting_sees_membrane = GetParam();
