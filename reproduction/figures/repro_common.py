@@ -20,6 +20,7 @@ and the spring constants are rescaled so that the *continuum* moduli stay fixed:
 import json
 import math
 import os
+import subprocess
 import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -112,3 +113,16 @@ def write_json_atomically(path, data):
         json.dump(data, f, indent=1, sort_keys=True)
         f.write("\n")
     os.replace(tmp, path)
+
+
+def source_commit():
+    """The short commit hash of this checkout (with "+dirty" for uncommitted changes), or "unknown"."""
+    try:
+        head = subprocess.check_output(["git", "-C", SOURCE_ROOT, "rev-parse", "--short", "HEAD"], text=True,
+                                       stderr=subprocess.DEVNULL).strip()
+        dirty = subprocess.call(["git", "-C", SOURCE_ROOT, "diff", "--quiet", "HEAD", "--", "solver", "shape_prep",
+                                 "reproduction/analysis"],
+                                stderr=subprocess.DEVNULL) != 0
+        return head + ("+dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"

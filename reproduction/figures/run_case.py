@@ -52,7 +52,7 @@ def main():
         sys.exit(rc_code)
     rc.write_json_atomically(os.path.join(out, "repro_case.json"),
                              {"case": a.case, "tier": a.tier, "case_file": m["cases"][a.case]["file"],
-                              "set": sets, "physical": physical, "wall_time_s": wall})
+                              "set": sets, "physical": physical, "wall_time_s": wall, "commit": rc.source_commit()})
     print("run_case.py: %s (%s) done in %.1f s" % (a.case, a.tier, wall))
 
 

@@ -8,3 +8,7 @@ foreach(tier IN LISTS REPRO_TIERS)
     FIXTURES_REQUIRED "${REPRO_${tier}_FIXTURES}" DEPENDS "${REPRO_${tier}_VERDICT_TESTS}"
     LABELS "${REPRO_${tier}_LABEL};report" TIMEOUT 600)
 endforeach()
+
+# The archive that lets a tier longer than one session be completed over several.
+add_test(NAME report_archive_runs COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_archive_runs.py)
+set_tests_properties(report_archive_runs PROPERTIES LABELS unit TIMEOUT 120)

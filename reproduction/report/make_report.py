@@ -59,6 +59,17 @@ def main():
     done = sorted({c for c in runs if os.path.exists(os.path.join(rc.run_dir(a.root, a.tier, c), "summary.json"))})
     L.append("Runs with a summary: %d of the tier's %d cases%s." % (len(done), len(set(runs)), (" (" + ", ".join(done) + ")") if done else ""))
     L.append("")
+    archived = []
+    for c in done:
+        meta = rc.read_json(os.path.join(rc.run_dir(a.root, a.tier, c), "repro_case.json")) or {}
+        if "archived" in meta:
+            arc = meta["archived"]
+            archived.append("%s (commit %s, finished %s UTC)" % (c, arc.get("commit"), arc.get("run_finished_utc")))
+    if archived:
+        L.append("Of these, %d were not run in this build but restored from the committed archive "
+                 "(`reproduction/report/archive_runs.py restore`; angle series thinned for the plots): %s."
+                 % (len(archived), "; ".join(archived)))
+        L.append("")
     L.append("Angles are compared in the paper's frame (`paper_frame` of summary.json): our walls follow the paper's "
              "stated sense, so our cell turns counter-clockwise, the mirror image of the paper's clockwise figures; "
              "see the inconsistencies below. Reference values, tolerances and how they were read: `data_ref/*.json` "

@@ -1,0 +1,144 @@
+#!/usr/bin/python3
+"""Keep the small results of full-tier runs in the repository, so that a tier which takes
+longer than one working session can be completed over several, and its report rebuilt.
+
+  save    copies, for every case of the tier with a summary.json under ROOT/TIER/runs, the
+          files the report reads (summary.json, repro_case.json), the effective case.toml,
+          the run log, and angles.csv thinned to every --every-th row and to the columns the
+          plots and the conservation checks use, into DEST/CASE/. The run's provenance (the
+          commit run_case.py recorded, else --commit; the date) is added to the archived
+          repro_case.json.
+  restore copies the archive back into ROOT/TIER/runs/CASE/ for every case that has no
+          summary.json there, so a fresh run in the build tree is never replaced by an
+          archived one; restored repro_case.json files keep their "archived" record, which
+          the report lists.
+
+The thinned angles.csv is for plots only; rbc-analyze's results are the archived summary.json
+(re-analysing a thinned series would give different periods). Exit status: 0 on success, 2 on
+bad input (a missing root or archive, an unknown tier), naming the path or value.
+"""
+import argparse
+import csv
+import datetime
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "figures"))
+import repro_common as rc  # noqa: E402
+
+KEPT_COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perimeter_m",
+                "inner_particles_outside", "inner_density_mean_deviation", "inner_density_max_deviation",
+                "transmural_pressure_Pa"]
+COPIED = ["summary.json", "case.toml", "run.log"]
+
+
+def fail(message):
+    print("archive_runs.py: " + message, file=sys.stderr)
+    sys.exit(2)
+
+
+def git_commit():
+    try:
+        return subprocess.check_output(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], text=True).strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def thin_angles(src, dst, every):
+    with open(src, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        fail("%s is empty" % src)
+    header = rows[0]
+    missing = [c for c in KEPT_COLUMNS if c not in header]
+    if missing:
+        fail("%s lacks the column(s) %s" % (src, ", ".join(missing)))
+    idx = [header.index(c) for c in KEPT_COLUMNS]
+    body = rows[1:]
+    kept = body[::every]
+    if body and kept[-1] is not body[-1]:
+        kept.append(body[-1])  # the last record, so the plot ends where the run ended
+    tmp = dst + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(KEPT_COLUMNS)
+        for r in kept:
+            w.writerow([r[i] for i in idx])
+    os.replace(tmp, dst)
+
+
+def save(a, m):
+    runs = os.path.join(rc.tier_dir(a.root, a.tier), "runs")
+    if not os.path.isdir(runs):
+        fail("no run directory %s (run the tier first)" % runs)
+    saved = []
+    for case in sorted(m["cases"]):
+        src = os.path.join(runs, case)
+        if not os.path.exists(os.path.join(src, "summary.json")):
+            continue
+        meta = rc.read_json(os.path.join(src, "repro_case.json"))
+        if meta is None:
+            fail("%s has a summary.json but no readable repro_case.json" % src)
+        if "archived" in meta:
+            continue  # restored from the archive, not a run of this build
+        dst = os.path.join(a.dest, case)
+        os.makedirs(dst, exist_ok=True)
+        for name in COPIED:
+            if os.path.exists(os.path.join(src, name)):
+                shutil.copyfile(os.path.join(src, name), os.path.join(dst, name))
+        thin_angles(os.path.join(src, "angles.csv"), os.path.join(dst, "angles.csv"), a.every)
+        finished = datetime.datetime.fromtimestamp(os.path.getmtime(os.path.join(src, "summary.json")),
+                                                   datetime.timezone.utc)
+        commit = meta.get("commit") or a.commit or "unknown (HEAD when archived: %s)" % git_commit()
+        meta["archived"] = {"commit": commit, "run_finished_utc": finished.strftime("%Y-%m-%d %H:%M"),
+                            "angles_every_nth_row": a.every}
+        rc.write_json_atomically(os.path.join(dst, "repro_case.json"), meta)
+        saved.append(case)
+    print("archive_runs.py: saved %d case(s) to %s: %s" % (len(saved), a.dest, ", ".join(saved) or "none"))
+
+
+def restore(a, m):
+    if not os.path.isdir(a.dest):
+        fail("no archive %s" % a.dest)
+    runs = os.path.join(rc.tier_dir(a.root, a.tier), "runs")
+    restored = []
+    for case in sorted(os.listdir(a.dest)):
+        src = os.path.join(a.dest, case)
+        if not os.path.isdir(src):
+            continue
+        if case not in m["cases"]:
+            fail("archived case '%s' (%s) is not in %s" % (case, src, rc.MANIFEST))
+        dst = os.path.join(runs, case)
+        if os.path.exists(os.path.join(dst, "summary.json")):
+            continue
+        os.makedirs(dst, exist_ok=True)
+        for name in os.listdir(src):
+            shutil.copyfile(os.path.join(src, name), os.path.join(dst, name))
+        restored.append(case)
+    print("archive_runs.py: restored %d case(s) into %s: %s" % (len(restored), runs, ", ".join(restored) or "none"))
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("action", choices=["save", "restore"])
+    p.add_argument("--root", required=True, help="reproduction output root in the build tree")
+    p.add_argument("--tier", default="full")
+    p.add_argument("--dest", help="archive folder (default reproduction/report/TIER/runs)")
+    p.add_argument("--every", type=int, default=10, help="keep every n-th row of angles.csv (save)")
+    p.add_argument("--commit", help="commit the runs were made with, for runs whose repro_case.json does not "
+                   "record it (save)")
+    a = p.parse_args()
+    m = rc.load_manifest()
+    if a.tier not in m["tiers"]:
+        fail("unknown --tier '%s' (known: %s)" % (a.tier, ", ".join(m["tiers"])))
+    if a.every < 1:
+        fail("--every must be >= 1, got %d" % a.every)
+    a.dest = a.dest or os.path.join(HERE, a.tier, "runs")
+    save(a, m) if a.action == "save" else restore(a, m)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,104 @@
+#!/usr/bin/python3
+"""archive_runs.py: save keeps the report's inputs and a thinned angle series, restore never
+replaces a run of the build tree, archived runs are not archived again, bad input exits 2."""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(os.path.dirname(HERE), "archive_runs.py")
+COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perimeter_m", "stretch_energy_J_per_m",
+           "inner_particles_outside", "inner_density_mean_deviation", "inner_density_max_deviation",
+           "transmural_pressure_Pa", "dt_s"]
+
+
+def write_run(root, case, rows=25, summary=None):
+    d = os.path.join(root, "full", "runs", case)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "summary.json"), "w") as f:
+        json.dump(summary or {"motion": "tank-treading", "gammaT_Mem": 61.5}, f)
+    with open(os.path.join(d, "repro_case.json"), "w") as f:
+        json.dump({"case": case, "tier": "full", "wall_time_s": 700.0, "commit": "abc1234"}, f)
+    with open(os.path.join(d, "case.toml"), "w") as f:
+        f.write("ca_b = 0.5\n")
+    with open(os.path.join(d, "angles.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(COLUMNS)
+        for k in range(rows):
+            w.writerow([k * 4e-5, k * 0.04] + [k] * (len(COLUMNS) - 2))
+    return d
+
+
+def run(*args):
+    return subprocess.run([sys.executable, SCRIPT] + list(args), capture_output=True, text=True)
+
+
+class ArchiveRuns(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.root = os.path.join(self.tmp.name, "build")
+        self.archive = os.path.join(self.tmp.name, "archive")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_save_thins_and_records_provenance(self):
+        write_run(self.root, "alpha1_ca5", rows=25)
+        r = run("save", "--root", self.root, "--dest", self.archive, "--every", "10")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        d = os.path.join(self.archive, "alpha1_ca5")
+        self.assertEqual(sorted(os.listdir(d)), ["angles.csv", "case.toml", "repro_case.json", "summary.json"])
+        with open(os.path.join(d, "angles.csv")) as f:
+            rows = list(csv.reader(f))
+        self.assertEqual(rows[0][:4], ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad"])
+        self.assertNotIn("stretch_energy_J_per_m", rows[0])
+        # rows 0, 10, 20 and the last one (24)
+        self.assertEqual([float(r[1]) for r in rows[1:]], [0.0, 0.4, 0.8, 0.96])
+        meta = json.load(open(os.path.join(d, "repro_case.json")))
+        self.assertEqual(meta["archived"]["commit"], "abc1234")
+        self.assertEqual(meta["archived"]["angles_every_nth_row"], 10)
+
+    def test_restore_keeps_fresh_runs_and_archived_runs_are_not_saved_again(self):
+        write_run(self.root, "alpha1_ca5")
+        write_run(self.root, "alpha1_ca1")
+        self.assertEqual(run("save", "--root", self.root, "--dest", self.archive).returncode, 0)
+        fresh_root = os.path.join(self.tmp.name, "fresh")
+        fresh = write_run(fresh_root, "alpha1_ca5", summary={"motion": "tumbling"})
+        r = run("restore", "--root", fresh_root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(json.load(open(os.path.join(fresh, "summary.json")))["motion"], "tumbling")
+        restored = os.path.join(fresh_root, "full", "runs", "alpha1_ca1")
+        self.assertIn("archived", json.load(open(os.path.join(restored, "repro_case.json"))))
+        second = os.path.join(self.tmp.name, "second")
+        r = run("save", "--root", fresh_root, "--dest", second)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(os.listdir(second), ["alpha1_ca5"])
+
+    def test_bad_input_names_the_value(self):
+        r = run("save", "--root", os.path.join(self.tmp.name, "nowhere"), "--dest", self.archive)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("nowhere", r.stderr)
+        r = run("save", "--root", self.root, "--tier", "medium")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("medium", r.stderr)
+        r = run("restore", "--root", self.root, "--dest", os.path.join(self.tmp.name, "no_archive"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("no_archive", r.stderr)
+        os.makedirs(os.path.join(self.archive, "not_a_case"))
+        r = run("restore", "--root", self.root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("not_a_case", r.stderr)
+        d = write_run(self.root, "alpha1_ca5")
+        with open(os.path.join(d, "angles.csv"), "w") as f:
+            f.write("t_s,gamma_t\n0,0\n")
+        r = run("save", "--root", self.root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("phi_LA_rad", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
