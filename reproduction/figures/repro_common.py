@@ -116,13 +116,15 @@ def write_json_atomically(path, data):
 
 
 def source_commit():
-    """The short commit hash of this checkout (with "+dirty" for uncommitted changes), or "unknown"."""
+    """The short commit hash of this checkout, with "+dirty" if the sources of the runs (solver,
+    shape preparation, analysis, case files, scripts, CMake) have uncommitted or untracked
+    changes; "unknown" without git or outside a checkout."""
     try:
         head = subprocess.check_output(["git", "-C", SOURCE_ROOT, "rev-parse", "--short", "HEAD"], text=True,
                                        stderr=subprocess.DEVNULL).strip()
-        dirty = subprocess.call(["git", "-C", SOURCE_ROOT, "diff", "--quiet", "HEAD", "--", "solver", "shape_prep",
-                                 "reproduction/analysis"],
-                                stderr=subprocess.DEVNULL) != 0
-        return head + ("+dirty" if dirty else "")
+        status = subprocess.check_output(["git", "-C", SOURCE_ROOT, "status", "--porcelain", "--", "solver",
+                                          "shape_prep", "reproduction", "CMakeLists.txt", ":!reproduction/report"],
+                                         text=True, stderr=subprocess.DEVNULL)
+        return head + ("+dirty" if status.strip() else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"

@@ -45,6 +45,12 @@ def main():
     for k, v in sets.items():
         cmd += ["--set", "%s=%r" % (k, v)]
     print(" ".join(cmd), flush=True)
+    # A rerun must not leave the previous run's results looking like its own (rbc-run --force
+    # keeps files it does not write, and a failed analysis would leave the old summary).
+    for stale in ("summary.json", "repro_case.json"):
+        if os.path.exists(os.path.join(out, stale)):
+            os.remove(os.path.join(out, stale))
+    commit = rc.source_commit()  # before the run: a commit made while it runs is not its source
     start = time.time()
     rc_code = subprocess.call(cmd)
     wall = time.time() - start
@@ -52,7 +58,7 @@ def main():
         sys.exit(rc_code)
     rc.write_json_atomically(os.path.join(out, "repro_case.json"),
                              {"case": a.case, "tier": a.tier, "case_file": m["cases"][a.case]["file"],
-                              "set": sets, "physical": physical, "wall_time_s": wall, "commit": rc.source_commit()})
+                              "set": sets, "physical": physical, "wall_time_s": wall, "commit": commit})
     print("run_case.py: %s (%s) done in %.1f s" % (a.case, a.tier, wall))
 
 

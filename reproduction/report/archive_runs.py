@@ -6,12 +6,16 @@ longer than one working session can be completed over several, and its report re
           files the report reads (summary.json, repro_case.json), the effective case.toml,
           the run log, and angles.csv thinned to every --every-th row and to the columns the
           plots and the conservation checks use, into DEST/CASE/. The run's provenance (the
-          commit run_case.py recorded, else --commit; the date) is added to the archived
-          repro_case.json.
-  restore copies the archive back into ROOT/TIER/runs/CASE/ for every case that has no
-          summary.json there, so a fresh run in the build tree is never replaced by an
-          archived one; restored repro_case.json files keep their "archived" record, which
-          the report lists.
+          commit run_case.py recorded, else --commit; the time the run ended) is added to the
+          archived repro_case.json.
+  restore copies the archive back into ROOT/TIER/runs/CASE/ for every case whose run folder
+          is missing or empty, so nothing of the build tree (a finished run, one in progress,
+          a checkpoint) is ever replaced by an archived result; restored repro_case.json files
+          keep their "archived" record, which the report lists.
+
+Both write a complete folder under a temporary name and then rename it, so an interrupted
+save or restore leaves the old result or the new one, never a mixture. The Fig. 5 bisection
+runs (ROOT/TIER/figures/fig5) are not archived.
 
 The thinned angles.csv is for plots only; rbc-analyze's results are the archived summary.json
 (re-analysing a thinned series would give different periods). Exit status: 0 on success, 2 on
@@ -70,6 +74,19 @@ def thin_angles(src, dst, every):
     os.replace(tmp, dst)
 
 
+def replace_dir(staged, final):
+    """Puts the complete folder `staged` at `final` (removing what was there), so an interrupted
+    save or restore never leaves a mixture of old and new files under the final name."""
+    if os.path.exists(final):
+        old = final + ".old"
+        shutil.rmtree(old, ignore_errors=True)
+        os.replace(final, old)
+        os.replace(staged, final)
+        shutil.rmtree(old)
+    else:
+        os.replace(staged, final)
+
+
 def save(a, m):
     runs = os.path.join(rc.tier_dir(a.root, a.tier), "runs")
     if not os.path.isdir(runs):
@@ -84,18 +101,26 @@ def save(a, m):
             fail("%s has a summary.json but no readable repro_case.json" % src)
         if "archived" in meta:
             continue  # restored from the archive, not a run of this build
+        if not os.path.exists(os.path.join(src, "angles.csv")):
+            fail("%s has a summary.json but no angles.csv" % src)
         dst = os.path.join(a.dest, case)
-        os.makedirs(dst, exist_ok=True)
+        staged = dst + ".tmp"
+        shutil.rmtree(staged, ignore_errors=True)
+        os.makedirs(staged)
         for name in COPIED:
             if os.path.exists(os.path.join(src, name)):
-                shutil.copyfile(os.path.join(src, name), os.path.join(dst, name))
-        thin_angles(os.path.join(src, "angles.csv"), os.path.join(dst, "angles.csv"), a.every)
-        finished = datetime.datetime.fromtimestamp(os.path.getmtime(os.path.join(src, "summary.json")),
+                shutil.copyfile(os.path.join(src, name), os.path.join(staged, name))
+        thin_angles(os.path.join(src, "angles.csv"), os.path.join(staged, "angles.csv"), a.every)
+        # run_case.py writes repro_case.json as soon as rbc-run returns: its time is the run's end.
+        finished = datetime.datetime.fromtimestamp(os.path.getmtime(os.path.join(src, "repro_case.json")),
                                                    datetime.timezone.utc)
-        commit = meta.get("commit") or a.commit or "unknown (HEAD when archived: %s)" % git_commit()
+        commit = meta.get("commit")
+        if not commit or commit.startswith("unknown"):
+            commit = a.commit or "unknown (HEAD when archived: %s)" % git_commit()
         meta["archived"] = {"commit": commit, "run_finished_utc": finished.strftime("%Y-%m-%d %H:%M"),
                             "angles_every_nth_row": a.every}
-        rc.write_json_atomically(os.path.join(dst, "repro_case.json"), meta)
+        rc.write_json_atomically(os.path.join(staged, "repro_case.json"), meta)
+        replace_dir(staged, dst)
         saved.append(case)
     print("archive_runs.py: saved %d case(s) to %s: %s" % (len(saved), a.dest, ", ".join(saved) or "none"))
 
@@ -104,21 +129,30 @@ def restore(a, m):
     if not os.path.isdir(a.dest):
         fail("no archive %s" % a.dest)
     runs = os.path.join(rc.tier_dir(a.root, a.tier), "runs")
-    restored = []
+    restored, kept = [], []
     for case in sorted(os.listdir(a.dest)):
         src = os.path.join(a.dest, case)
-        if not os.path.isdir(src):
+        if not os.path.isdir(src) or case.endswith((".tmp", ".old")):
             continue
         if case not in m["cases"]:
             fail("archived case '%s' (%s) is not in %s" % (case, src, rc.MANIFEST))
         dst = os.path.join(runs, case)
-        if os.path.exists(os.path.join(dst, "summary.json")):
+        # Anything in the build tree's run folder (a finished run not yet analysed, a run in
+        # progress, a checkpoint to restart from) is newer than the archive: leave it alone.
+        if os.path.isdir(dst) and os.listdir(dst):
+            kept.append(case)
             continue
-        os.makedirs(dst, exist_ok=True)
-        for name in os.listdir(src):
-            shutil.copyfile(os.path.join(src, name), os.path.join(dst, name))
+        staged = dst + ".tmp"
+        shutil.rmtree(staged, ignore_errors=True)
+        shutil.copytree(src, staged)
+        if os.path.isdir(dst):
+            os.rmdir(dst)  # empty
+        os.makedirs(runs, exist_ok=True)
+        os.replace(staged, dst)
         restored.append(case)
     print("archive_runs.py: restored %d case(s) into %s: %s" % (len(restored), runs, ", ".join(restored) or "none"))
+    if kept:
+        print("archive_runs.py: left %d case(s) whose run folder is not empty: %s" % (len(kept), ", ".join(kept)))
 
 
 def main():

@@ -64,7 +64,8 @@ def main():
         meta = rc.read_json(os.path.join(rc.run_dir(a.root, a.tier, c), "repro_case.json")) or {}
         if "archived" in meta:
             arc = meta["archived"]
-            archived.append("%s (commit %s, finished %s UTC)" % (c, arc.get("commit"), arc.get("run_finished_utc")))
+            archived.append("%s (commit %s, finished %s UTC)" % (c, arc.get("commit") or "not recorded",
+                                                                  arc.get("run_finished_utc") or "not recorded"))
     if archived:
         L.append("Of these, %d were not run in this build but restored from the committed archive "
                  "(`reproduction/report/archive_runs.py restore`; angle series thinned for the plots): %s."

@@ -16,13 +16,18 @@ COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perimeter_
            "transmural_pressure_Pa", "dt_s"]
 
 
-def write_run(root, case, rows=25, summary=None):
+def write_run(root, case, rows=25, summary=None, commit="abc1234"):
     d = os.path.join(root, "full", "runs", case)
     os.makedirs(d, exist_ok=True)
     with open(os.path.join(d, "summary.json"), "w") as f:
         json.dump(summary or {"motion": "tank-treading", "gammaT_Mem": 61.5}, f)
     with open(os.path.join(d, "repro_case.json"), "w") as f:
-        json.dump({"case": case, "tier": "full", "wall_time_s": 700.0, "commit": "abc1234"}, f)
+        meta = {"case": case, "tier": "full", "wall_time_s": 700.0}
+        if commit:
+            meta["commit"] = commit
+        json.dump(meta, f)
+    with open(os.path.join(d, "run.log"), "w") as f:
+        f.write("done\n")
     with open(os.path.join(d, "case.toml"), "w") as f:
         f.write("ca_b = 0.5\n")
     with open(os.path.join(d, "angles.csv"), "w", newline="") as f:
@@ -51,7 +56,7 @@ class ArchiveRuns(unittest.TestCase):
         r = run("save", "--root", self.root, "--dest", self.archive, "--every", "10")
         self.assertEqual(r.returncode, 0, r.stderr)
         d = os.path.join(self.archive, "alpha1_ca5")
-        self.assertEqual(sorted(os.listdir(d)), ["angles.csv", "case.toml", "repro_case.json", "summary.json"])
+        self.assertEqual(sorted(os.listdir(d)), ["angles.csv", "case.toml", "repro_case.json", "run.log", "summary.json"])
         with open(os.path.join(d, "angles.csv")) as f:
             rows = list(csv.reader(f))
         self.assertEqual(rows[0][:4], ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad"])
@@ -61,6 +66,45 @@ class ArchiveRuns(unittest.TestCase):
         meta = json.load(open(os.path.join(d, "repro_case.json")))
         self.assertEqual(meta["archived"]["commit"], "abc1234")
         self.assertEqual(meta["archived"]["angles_every_nth_row"], 10)
+
+    def test_last_row_not_duplicated_and_commit_fallback(self):
+        write_run(self.root, "alpha1_ca5", rows=21, commit=None)
+        r = run("save", "--root", self.root, "--dest", self.archive, "--every", "10", "--commit", "def5678")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        d = os.path.join(self.archive, "alpha1_ca5")
+        with open(os.path.join(d, "angles.csv")) as f:
+            rows = list(csv.reader(f))
+        self.assertEqual([float(r[1]) for r in rows[1:]], [0.0, 0.4, 0.8])
+        self.assertEqual(json.load(open(os.path.join(d, "repro_case.json")))["archived"]["commit"], "def5678")
+
+    def test_restore_leaves_unfinished_run_folders_alone(self):
+        write_run(self.root, "alpha1_ca5")
+        self.assertEqual(run("save", "--root", self.root, "--dest", self.archive).returncode, 0)
+        fresh_root = os.path.join(self.tmp.name, "fresh")
+        in_progress = os.path.join(fresh_root, "full", "runs", "alpha1_ca5")
+        os.makedirs(in_progress)
+        with open(os.path.join(in_progress, "checkpoint.bin"), "w") as f:
+            f.write("state")
+        r = run("restore", "--root", fresh_root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(os.listdir(in_progress), ["checkpoint.bin"])
+        os.remove(os.path.join(in_progress, "checkpoint.bin"))  # an empty folder is filled
+        self.assertEqual(run("restore", "--root", fresh_root, "--dest", self.archive).returncode, 0)
+        self.assertIn("summary.json", os.listdir(in_progress))
+
+    def test_failed_save_keeps_the_archived_result(self):
+        d = write_run(self.root, "alpha1_ca5")
+        self.assertEqual(run("save", "--root", self.root, "--dest", self.archive).returncode, 0)
+        archived = os.path.join(self.archive, "alpha1_ca5")
+        before = {n: open(os.path.join(archived, n)).read() for n in os.listdir(archived)}
+        with open(os.path.join(d, "summary.json"), "w") as f:
+            json.dump({"motion": "tumbling"}, f)
+        os.remove(os.path.join(d, "angles.csv"))
+        r = run("save", "--root", self.root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("angles.csv", r.stderr)
+        after = {n: open(os.path.join(archived, n)).read() for n in os.listdir(archived)}
+        self.assertEqual(before, after)
 
     def test_restore_keeps_fresh_runs_and_archived_runs_are_not_saved_again(self):
         write_run(self.root, "alpha1_ca5")
