@@ -5,6 +5,11 @@ The case file is passed to rbc-run unchanged; the tier's resolution is applied w
 (see repro_common.py for the rule that keeps the continuum moduli fixed). Writes
 DIR/repro_case.json (case id, tier, the physical parameters and the --set list) after a
 successful run, and the wall time, so verdicts and the report can read them back.
+
+--continue extends an earlier run of the same case in DIR to a later end_gamma_t (e.g. after the
+manifest's end was raised) from its final checkpoint, instead of starting again: rbc-run
+--restart gives the same result as an uninterrupted run (verification/reliability). Every
+--set value other than end_gamma_t must equal the earlier run's; the wall times are added.
 """
 import argparse
 import os
@@ -24,6 +29,8 @@ def main():
     p.add_argument("--case", required=True, help="case id from manifest.json")
     p.add_argument("--out", help="run directory (default: ROOT/TIER/runs/CASE)")
     p.add_argument("--set", action="append", default=[], help="extra key=value (e.g. alpha for the Fig. 5 bisection)")
+    p.add_argument("--continue", dest="extend", action="store_true",
+                   help="continue the earlier run in DIR from its last checkpoint to this end_gamma_t")
     a = p.parse_args()
     m = rc.load_manifest()
     if a.tier not in m["tiers"]:
@@ -44,10 +51,28 @@ def main():
            "--shape", shape, "--out", out, "--force", "--set", "progress_every_s=30"]
     for k, v in sets.items():
         cmd += ["--set", "%s=%r" % (k, v)]
+    earlier = None
+    if a.extend:
+        earlier = rc.read_json(os.path.join(out, "repro_case.json"))
+        if earlier is None or not os.path.exists(os.path.join(out, "checkpoint.bin")):
+            sys.exit("run_case.py: --continue needs an earlier run with repro_case.json and checkpoint.bin in %s" % out)
+        old_sets = dict(earlier.get("set", {}))
+        for k in sorted(set(old_sets) | set(sets)):
+            if k != "end_gamma_t" and old_sets.get(k) != sets.get(k):
+                sys.exit("run_case.py: --continue: '%s' was %r in the earlier run in %s, now %r"
+                         % (k, old_sets.get(k), out, sets.get(k)))
+        file_end = float(rc.load_case_toml(m, a.case).get("end_gamma_t", 200.0))
+        old_end = float(old_sets.get("end_gamma_t", file_end))
+        new_end = float(sets.get("end_gamma_t", file_end))
+        if old_end >= new_end:
+            sys.exit("run_case.py: --continue: the earlier run in %s already reached end_gamma_t = %g (now %g)"
+                     % (out, old_end, new_end))
+        cmd += ["--restart", out]
     print(" ".join(cmd), flush=True)
     # A rerun must not leave the previous run's results looking like its own (rbc-run --force
     # keeps files it does not write, and a failed analysis would leave the old summary).
-    for stale in ("summary.json", "repro_case.json"):
+    # (A continuation keeps repro_case.json until it succeeds, so a failed one can be retried.)
+    for stale in ("summary.json",) if a.extend else ("summary.json", "repro_case.json"):
         if os.path.exists(os.path.join(out, stale)):
             os.remove(os.path.join(out, stale))
     commit = rc.source_commit()  # before the run: a commit made while it runs is not its source
@@ -56,9 +81,13 @@ def main():
     wall = time.time() - start
     if rc_code != 0:
         sys.exit(rc_code)
-    rc.write_json_atomically(os.path.join(out, "repro_case.json"),
-                             {"case": a.case, "tier": a.tier, "case_file": m["cases"][a.case]["file"],
-                              "set": sets, "physical": physical, "wall_time_s": wall, "commit": commit})
+    meta = {"case": a.case, "tier": a.tier, "case_file": m["cases"][a.case]["file"],
+            "set": sets, "physical": physical, "wall_time_s": wall, "commit": commit}
+    if earlier is not None:
+        meta["wall_time_s"] = wall + float(earlier.get("wall_time_s", 0))
+        meta["continued"] = {"from_end_gamma_t": old_end,
+                             "earlier_commit": earlier.get("commit"), "earlier_wall_time_s": earlier.get("wall_time_s")}
+    rc.write_json_atomically(os.path.join(out, "repro_case.json"), meta)
     print("run_case.py: %s (%s) done in %.1f s" % (a.case, a.tier, wall))
 
 
