@@ -26,7 +26,6 @@ import csv
 import datetime
 import os
 import shutil
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -44,13 +43,6 @@ def fail(message):
     sys.exit(2)
 
 
-def git_commit():
-    try:
-        return subprocess.check_output(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], text=True).strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def thin_angles(src, dst, every):
     with open(src, newline="") as f:
         rows = list(csv.reader(f))
@@ -65,13 +57,11 @@ def thin_angles(src, dst, every):
     kept = body[::every]
     if body and kept[-1] is not body[-1]:
         kept.append(body[-1])  # the last record, so the plot ends where the run ended
-    tmp = dst + ".tmp"
-    with open(tmp, "w", newline="") as f:
+    with open(dst, "w", newline="") as f:  # dst is inside the staged folder
         w = csv.writer(f)
         w.writerow(KEPT_COLUMNS)
         for r in kept:
             w.writerow([r[i] for i in idx])
-    os.replace(tmp, dst)
 
 
 def replace_dir(staged, final):
@@ -116,7 +106,7 @@ def save(a, m):
                                                    datetime.timezone.utc)
         commit = meta.get("commit")
         if not commit or commit.startswith("unknown"):
-            commit = a.commit or "unknown (HEAD when archived: %s)" % git_commit()
+            commit = a.commit or "unknown (HEAD when archived: %s)" % rc.source_commit()
         meta["archived"] = {"commit": commit, "run_finished_utc": finished.strftime("%Y-%m-%d %H:%M"),
                             "angles_every_nth_row": a.every}
         rc.write_json_atomically(os.path.join(staged, "repro_case.json"), meta)
@@ -145,10 +135,7 @@ def restore(a, m):
         staged = dst + ".tmp"
         shutil.rmtree(staged, ignore_errors=True)
         shutil.copytree(src, staged)
-        if os.path.isdir(dst):
-            os.rmdir(dst)  # empty
-        os.makedirs(runs, exist_ok=True)
-        os.replace(staged, dst)
+        replace_dir(staged, dst)
         restored.append(case)
     print("archive_runs.py: restored %d case(s) into %s: %s" % (len(restored), runs, ", ".join(restored) or "none"))
     if kept:
