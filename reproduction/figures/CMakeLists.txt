@@ -112,3 +112,8 @@ set(REPRO_TIERS ${REPRO_TIERS} PARENT_SCOPE)
 add_test(NAME repro.quick.inconsistencies
   COMMAND ${RBC_PYTHON} ${REPRO_SCRIPTS}/check_inconsistencies.py)
 set_tests_properties(repro.quick.inconsistencies PROPERTIES LABELS "reproduction-quick;reproduction" TIMEOUT 60)
+
+# Fig. 5's bisection logic and its reuse of finished runs, with stand-in executables (seconds).
+add_test(NAME repro_bisect_transition
+  COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_bisect_transition.py)
+set_tests_properties(repro_bisect_transition PROPERTIES LABELS unit TIMEOUT 120)

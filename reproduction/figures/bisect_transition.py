@@ -6,7 +6,9 @@ from the Sec. III D transition lines (rbc-analyze transition-lines), both ends a
 classified, and the bracket is halved `steps` times. A run counts as "tumbling" when
 rbc-analyze says so and as "tank-treading side" when it says tank-treading or
 rotational-oscillation; "undetermined" stops the bisection with the reason (never a guess).
-Each run is run_case.py on the manifest's base case with --set ca_b and alpha, then rbc-analyze.
+Each run is run_case.py on the manifest's base case with --set ca_b, alpha and the bisection's
+end_gamma_t, then rbc-analyze; a finished run with the same settings already in its folder (e.g.
+restored by archive_runs.py from an earlier session) is reused instead of being run again.
 Writes FIGDIR/bisection_ca<Ca_B>.json with every run, the final bracket and its midpoint.
 """
 import argparse
@@ -19,19 +21,41 @@ import repro_common as rc  # noqa: E402
 from figure_verdicts import interp_lines, read_lines  # noqa: E402
 
 
-def classify(a, tier, base_id, ca_b, alpha, analyze_args):
-    run = os.path.join(rc.figure_dir(a.root, tier, "fig5"), "runs", "ca%g_alpha%.6g" % (ca_b, alpha))
-    cmd = [sys.executable, os.path.join(rc.HERE, "run_case.py"), "--root", a.root, "--bin-dir", a.bin_dir,
-           "--tier", tier, "--case", base_id, "--out", run, "--set", "ca_b=%r" % ca_b, "--set", "alpha=%r" % alpha]
-    for kv in a.set:
-        cmd += ["--set", kv]
-    if subprocess.call(cmd) != 0:
-        return "error", run
-    if subprocess.call([os.path.join(a.bin_dir, "rbc-analyze"), run] + analyze_args) != 0:
-        return "error", run
-    s = rc.read_json(os.path.join(run, "summary.json")) or {}
-    m = s.get("motion", "undetermined")
-    return ("tumbling" if m == "tumbling" else "tank-treading side" if m in ("tank-treading", "rotational-oscillation") else m), run
+def reused_summary(m, tier, base_id, run, sets_list):
+    """The summary of an earlier, finished run in `run` made with exactly these settings (from this
+    build tree or restored by archive_runs.py), or None. Matching is on run_case.py's full --set
+    list, so a changed resolution, end time or transition line (hence alpha) never reuses it."""
+    extra = {}
+    for kv in sets_list:
+        k, _, v = kv.partition("=")
+        extra[k] = float(v)
+    meta = rc.read_json(os.path.join(run, "repro_case.json"))
+    summary = rc.read_json(os.path.join(run, "summary.json"))
+    if meta is None or summary is None or meta.get("case") != base_id or meta.get("tier") != tier:
+        return None
+    return summary if meta.get("set") == rc.run_settings(m, tier, base_id, extra)[0] else None
+
+
+def classify(a, m, base_id, alpha, analyze_args, end_gamma_t):
+    run = os.path.join(rc.figure_dir(a.root, a.tier, "fig5"), "runs", "ca%g_alpha%.6g" % (a.ca_b, alpha))
+    sets_list = ["ca_b=%r" % a.ca_b, "alpha=%r" % alpha, "end_gamma_t=%r" % end_gamma_t] + a.set
+    s = reused_summary(m, a.tier, base_id, run, sets_list)
+    reused = s is not None
+    if not reused:
+        cmd = [sys.executable, os.path.join(rc.HERE, "run_case.py"), "--root", a.root, "--bin-dir", a.bin_dir,
+               "--tier", a.tier, "--case", base_id, "--out", run]
+        for kv in sets_list:
+            cmd += ["--set", kv]
+        if subprocess.call(cmd) != 0:
+            return "error", run, reused
+        if subprocess.call([os.path.join(a.bin_dir, "rbc-analyze"), run] + analyze_args) != 0:
+            return "error", run, reused
+        s = rc.read_json(os.path.join(run, "summary.json")) or {}
+    else:
+        print("bisect_transition.py: reusing the finished run %s (same settings)" % run, flush=True)
+    m_ = s.get("motion", "undetermined")
+    cls = "tumbling" if m_ == "tumbling" else "tank-treading side" if m_ in ("tank-treading", "rotational-oscillation") else m_
+    return cls, run, reused
 
 
 def main():
@@ -58,8 +82,8 @@ def main():
     os.makedirs(os.path.dirname(out), exist_ok=True)
 
     def run(alpha):
-        cls, d = classify(a, a.tier, base_id, a.ca_b, alpha, analyze_args)
-        runs.append({"alpha": alpha, "class": cls, "run_dir": d})
+        cls, d, reused = classify(a, m, base_id, alpha, analyze_args, spec["end_gamma_t"])
+        runs.append({"alpha": alpha, "class": cls, "run_dir": d, "reused_earlier_run": reused})
         rc.write_json_atomically(out, result)
         return cls
 

@@ -5,17 +5,20 @@ longer than one working session can be completed over several, and its report re
   save    copies, for every case of the tier with a summary.json under ROOT/TIER/runs, the
           files the report reads (summary.json, repro_case.json), the effective case.toml,
           the run log, and angles.csv thinned to every --every-th row and to the columns the
-          plots and the conservation checks use, into DEST/CASE/. The run's provenance (the
-          commit run_case.py recorded, else --commit; the time the run ended) is added to the
-          archived repro_case.json.
-  restore copies the archive back into ROOT/TIER/runs/CASE/ for every case whose run folder
-          is missing or empty, so nothing of the build tree (a finished run, one in progress,
-          a checkpoint) is ever replaced by an archived result; restored repro_case.json files
-          keep their "archived" record, which the report lists.
+          plots and the conservation checks use, into DEST/CASE/; and the same for every Fig. 5
+          bisection run under ROOT/TIER/figures/fig5/runs, into fig5_runs/RUN/ beside DEST. The
+          run's provenance (the commit run_case.py recorded, else --commit; the time the run
+          ended) is added to the archived repro_case.json.
+  restore copies the archive back into ROOT/TIER/runs/CASE/ (and fig5_runs into
+          ROOT/TIER/figures/fig5/runs/RUN/) for every run whose folder is missing or empty, so
+          nothing of the build tree (a finished run, one in progress, a checkpoint) is ever
+          replaced by an archived result; restored repro_case.json files keep their "archived"
+          record, which the report lists. bisect_transition.py reuses a restored bisection run
+          whose settings match instead of running it again, so Fig. 5 too can be completed over
+          several sessions.
 
 Both write a complete folder under a temporary name and then rename it, so an interrupted
-save or restore leaves the old result or the new one, never a mixture. The Fig. 5 bisection
-runs (ROOT/TIER/figures/fig5) are not archived.
+save or restore leaves the old result or the new one, never a mixture.
 
 The thinned angles.csv is for plots only; rbc-analyze's results are the archived summary.json
 (re-analysing a thinned series would give different periods). Exit status: 0 on success, 2 on
@@ -25,6 +28,7 @@ import argparse
 import csv
 import datetime
 import os
+import re
 import shutil
 import sys
 
@@ -77,69 +81,90 @@ def replace_dir(staged, final):
         os.replace(staged, final)
 
 
+BISECTION_RUN = re.compile(r"^ca[0-9.e+-]+_alpha[0-9.e+-]+$")  # bisect_transition.py's run folder names
+
+
+def collections(a, m):
+    """(what, build-tree folder, archive folder, accepts(name)) for the tier's case runs and its
+    Fig. 5 bisection runs."""
+    return [("case", os.path.join(rc.tier_dir(a.root, a.tier), "runs"), a.dest, lambda name: name in m["cases"]),
+            ("Fig. 5 bisection run", os.path.join(rc.figure_dir(a.root, a.tier, "fig5"), "runs"),
+             os.path.join(os.path.dirname(os.path.abspath(a.dest)), "fig5_runs"), BISECTION_RUN.match)]
+
+
+def save_run(a, src, dst):
+    """Archives one finished run; False for a run that was itself restored from the archive."""
+    meta = rc.read_json(os.path.join(src, "repro_case.json"))
+    if meta is None:
+        fail("%s has a summary.json but no readable repro_case.json" % src)
+    if "archived" in meta:
+        return False  # restored from the archive, not a run of this build
+    if not os.path.exists(os.path.join(src, "angles.csv")):
+        fail("%s has a summary.json but no angles.csv" % src)
+    staged = dst + ".tmp"
+    shutil.rmtree(staged, ignore_errors=True)
+    os.makedirs(staged)
+    for name in COPIED:
+        if os.path.exists(os.path.join(src, name)):
+            shutil.copyfile(os.path.join(src, name), os.path.join(staged, name))
+    thin_angles(os.path.join(src, "angles.csv"), os.path.join(staged, "angles.csv"), a.every)
+    # run_case.py writes repro_case.json as soon as rbc-run returns: its time is the run's end.
+    finished = datetime.datetime.fromtimestamp(os.path.getmtime(os.path.join(src, "repro_case.json")),
+                                               datetime.timezone.utc)
+    commit = meta.get("commit")
+    if not commit or commit.startswith("unknown"):
+        commit = a.commit or "unknown (HEAD when archived: %s)" % rc.source_commit()
+    meta["archived"] = {"commit": commit, "run_finished_utc": finished.strftime("%Y-%m-%d %H:%M"),
+                        "angles_every_nth_row": a.every}
+    rc.write_json_atomically(os.path.join(staged, "repro_case.json"), meta)
+    replace_dir(staged, dst)
+    return True
+
+
 def save(a, m):
     runs = os.path.join(rc.tier_dir(a.root, a.tier), "runs")
     if not os.path.isdir(runs):
         fail("no run directory %s (run the tier first)" % runs)
-    saved = []
-    for case in sorted(m["cases"]):
-        src = os.path.join(runs, case)
-        if not os.path.exists(os.path.join(src, "summary.json")):
-            continue
-        meta = rc.read_json(os.path.join(src, "repro_case.json"))
-        if meta is None:
-            fail("%s has a summary.json but no readable repro_case.json" % src)
-        if "archived" in meta:
-            continue  # restored from the archive, not a run of this build
-        if not os.path.exists(os.path.join(src, "angles.csv")):
-            fail("%s has a summary.json but no angles.csv" % src)
-        dst = os.path.join(a.dest, case)
-        staged = dst + ".tmp"
-        shutil.rmtree(staged, ignore_errors=True)
-        os.makedirs(staged)
-        for name in COPIED:
-            if os.path.exists(os.path.join(src, name)):
-                shutil.copyfile(os.path.join(src, name), os.path.join(staged, name))
-        thin_angles(os.path.join(src, "angles.csv"), os.path.join(staged, "angles.csv"), a.every)
-        # run_case.py writes repro_case.json as soon as rbc-run returns: its time is the run's end.
-        finished = datetime.datetime.fromtimestamp(os.path.getmtime(os.path.join(src, "repro_case.json")),
-                                                   datetime.timezone.utc)
-        commit = meta.get("commit")
-        if not commit or commit.startswith("unknown"):
-            commit = a.commit or "unknown (HEAD when archived: %s)" % rc.source_commit()
-        meta["archived"] = {"commit": commit, "run_finished_utc": finished.strftime("%Y-%m-%d %H:%M"),
-                            "angles_every_nth_row": a.every}
-        rc.write_json_atomically(os.path.join(staged, "repro_case.json"), meta)
-        replace_dir(staged, dst)
-        saved.append(case)
-    print("archive_runs.py: saved %d case(s) to %s: %s" % (len(saved), a.dest, ", ".join(saved) or "none"))
+    for what, build, archive, accepts in collections(a, m):
+        saved = []
+        names = sorted(os.listdir(build)) if os.path.isdir(build) else []
+        for name in names:
+            src = os.path.join(build, name)
+            if accepts(name) and os.path.exists(os.path.join(src, "summary.json")):
+                os.makedirs(archive, exist_ok=True)
+                if save_run(a, src, os.path.join(archive, name)):
+                    saved.append(name)
+        print("archive_runs.py: saved %d %s(s) to %s: %s" % (len(saved), what, archive, ", ".join(saved) or "none"))
 
 
 def restore(a, m):
     if not os.path.isdir(a.dest):
         fail("no archive %s" % a.dest)
-    runs = os.path.join(rc.tier_dir(a.root, a.tier), "runs")
-    restored, kept = [], []
-    for case in sorted(os.listdir(a.dest)):
-        src = os.path.join(a.dest, case)
-        if not os.path.isdir(src) or case.endswith((".tmp", ".old")):
-            continue
-        if case not in m["cases"]:
-            fail("archived case '%s' (%s) is not in %s" % (case, src, rc.MANIFEST))
-        dst = os.path.join(runs, case)
-        # Anything in the build tree's run folder (a finished run not yet analysed, a run in
-        # progress, a checkpoint to restart from) is newer than the archive: leave it alone.
-        if os.path.isdir(dst) and os.listdir(dst):
-            kept.append(case)
-            continue
-        staged = dst + ".tmp"
-        shutil.rmtree(staged, ignore_errors=True)
-        shutil.copytree(src, staged)
-        replace_dir(staged, dst)
-        restored.append(case)
-    print("archive_runs.py: restored %d case(s) into %s: %s" % (len(restored), runs, ", ".join(restored) or "none"))
-    if kept:
-        print("archive_runs.py: left %d case(s) whose run folder is not empty: %s" % (len(kept), ", ".join(kept)))
+    for what, build, archive, accepts in collections(a, m):
+        if not os.path.isdir(archive):
+            continue  # no bisection run archived yet
+        restored, kept = [], []
+        for name in sorted(os.listdir(archive)):
+            src = os.path.join(archive, name)
+            if not os.path.isdir(src) or name.endswith((".tmp", ".old")):
+                continue
+            if not accepts(name):
+                fail("archived %s '%s' (%s) is not one of the tier's (%s)" % (what, name, src, rc.MANIFEST))
+            dst = os.path.join(build, name)
+            # Anything in the build tree's run folder (a finished run not yet analysed, a run in
+            # progress, a checkpoint to restart from) is newer than the archive: leave it alone.
+            if os.path.isdir(dst) and os.listdir(dst):
+                kept.append(name)
+                continue
+            os.makedirs(build, exist_ok=True)
+            staged = dst + ".tmp"
+            shutil.rmtree(staged, ignore_errors=True)
+            shutil.copytree(src, staged)
+            replace_dir(staged, dst)
+            restored.append(name)
+        print("archive_runs.py: restored %d %s(s) into %s: %s" % (len(restored), what, build, ", ".join(restored) or "none"))
+        if kept:
+            print("archive_runs.py: left %d %s(s) whose run folder is not empty: %s" % (len(kept), what, ", ".join(kept)))
 
 
 def main():

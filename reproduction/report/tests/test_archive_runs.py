@@ -16,8 +16,8 @@ COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perimeter_
            "transmural_pressure_Pa", "dt_s"]
 
 
-def write_run(root, case, rows=25, summary=None, commit="abc1234"):
-    d = os.path.join(root, "full", "runs", case)
+def write_run(root, case, rows=25, summary=None, commit="abc1234", folder=("runs",)):
+    d = os.path.join(root, "full", *folder, case)
     os.makedirs(d, exist_ok=True)
     with open(os.path.join(d, "summary.json"), "w") as f:
         json.dump(summary or {"motion": "tank-treading", "gammaT_Mem": 61.5}, f)
@@ -121,6 +121,24 @@ class ArchiveRuns(unittest.TestCase):
         r = run("save", "--root", fresh_root, "--dest", second)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(os.listdir(second), ["alpha1_ca5"])
+
+    def test_bisection_runs_are_archived_beside_the_cases(self):
+        write_run(self.root, "alpha1_ca5")
+        fig5 = ("figures", "fig5", "runs")
+        write_run(self.root, "ca0.5_alpha0.1375", folder=fig5)
+        r = run("save", "--root", self.root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        archived = os.path.join(self.tmp.name, "fig5_runs", "ca0.5_alpha0.1375")
+        self.assertIn("archived", json.load(open(os.path.join(archived, "repro_case.json"))))
+        fresh_root = os.path.join(self.tmp.name, "fresh")
+        r = run("restore", "--root", fresh_root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        restored = os.path.join(fresh_root, "full", *fig5, "ca0.5_alpha0.1375")
+        self.assertIn("summary.json", os.listdir(restored))
+        os.makedirs(os.path.join(self.tmp.name, "fig5_runs", "alpha1_ca5"))  # a case name is not a bisection run
+        r = run("restore", "--root", os.path.join(self.tmp.name, "third"), "--dest", self.archive)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("fig5_runs/alpha1_ca5", r.stderr)
 
     def test_bad_input_names_the_value(self):
         r = run("save", "--root", os.path.join(self.tmp.name, "nowhere"), "--dest", self.archive)

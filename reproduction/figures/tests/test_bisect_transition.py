@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""bisect_transition.py with stand-in executables (a fake rbc-run that records its --set values and a
+fake rbc-analyze that classes a run as tumbling above a threshold alpha): the bracket comes from the
+transition lines, halves towards the threshold, an undetermined run stops it with the reason, and
+a second bisection reuses the finished runs whose settings match (and only those)."""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import textwrap
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(os.path.dirname(HERE), "bisect_transition.py")
+sys.path.insert(0, os.path.dirname(HERE))
+import repro_common as rc  # noqa: E402
+
+FAKE_RUN = """#!%s
+import json, os, sys
+args = sys.argv[1:]
+out = args[args.index("--out") + 1]
+sets = dict(args[i + 1].split("=", 1) for i, x in enumerate(args) if x == "--set")
+os.makedirs(out, exist_ok=True)
+json.dump(sets, open(os.path.join(out, "fake_sets.json"), "w"))
+with open(os.path.join(os.path.dirname(os.path.dirname(out)), "calls.log"), "a") as f:
+    f.write(os.path.basename(out) + "\\n")
+"""
+
+FAKE_ANALYZE = """#!%s
+import json, os, sys
+run = sys.argv[1]
+alpha = float(json.load(open(os.path.join(run, "fake_sets.json")))["alpha"])
+threshold, undetermined_above = float(os.environ["FAKE_THRESHOLD"]), float(os.environ.get("FAKE_UNDETERMINED", "1e9"))
+motion = "undetermined" if alpha > undetermined_above else "tumbling" if alpha > threshold else "rotational-oscillation"
+json.dump({"motion": motion}, open(os.path.join(run, "summary.json"), "w"))
+"""
+
+
+class BisectTransition(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.root = os.path.join(self.tmp.name, "results")
+        self.bin = os.path.join(self.tmp.name, "bin")
+        os.makedirs(self.bin)
+        for name, text in (("rbc-run", FAKE_RUN), ("rbc-analyze", FAKE_ANALYZE)):
+            path = os.path.join(self.bin, name)
+            with open(path, "w") as f:
+                f.write(textwrap.dedent(text % sys.executable))
+            os.chmod(path, 0o755)
+        m = rc.load_manifest()
+        particles = rc.run_settings(m, "full", "alpha1_ca1")[1]
+        shape = rc.shape_path(self.root, "full", particles)
+        os.makedirs(os.path.dirname(shape))
+        open(shape, "w").close()
+        lines = os.path.join(rc.figure_dir(self.root, "full", "fig5"), "lines", "transition_lines.csv")
+        os.makedirs(os.path.dirname(lines))
+        with open(lines, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["Ca_B", "alpha_F1.17", "alpha_F1.33"])
+            w.writerows([[0.05, 0.04, 0.05], [5.0, 0.4, 0.5]])  # alpha(0.5) = 0.22 and 0.275 (log-linear)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def bisect(self, threshold, undetermined_above=1e9, extra=()):
+        env = dict(os.environ, FAKE_THRESHOLD=str(threshold), FAKE_UNDETERMINED=str(undetermined_above))
+        r = subprocess.run([sys.executable, SCRIPT, "--root", self.root, "--bin-dir", self.bin, "--tier", "full",
+                            "--ca-b", "0.5"] + list(extra), capture_output=True, text=True, env=env)
+        result = rc.read_json(os.path.join(rc.figure_dir(self.root, "full", "fig5"), "bisection_ca0.5.json"))
+        return r, result
+
+    def calls(self):
+        path = os.path.join(rc.figure_dir(self.root, "full", "fig5"), "calls.log")
+        with open(path) if os.path.exists(path) else open(os.devnull) as f:
+            return f.read().split()
+
+    def test_bracket_halves_towards_the_threshold_and_runs_to_the_manifest_end(self):
+        r, result = self.bisect(threshold=0.3)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lo, hi = result["start_bracket"]
+        self.assertAlmostEqual(lo, 0.5 * 0.22, places=9)
+        self.assertAlmostEqual(hi, 2.0 * 0.275, places=9)
+        lo_end, hi_end = result["final_bracket"]
+        self.assertLessEqual(lo_end, 0.3)
+        self.assertGreater(hi_end, 0.3)
+        self.assertAlmostEqual(hi_end - lo_end, (hi - lo) / 8, places=12)
+        self.assertEqual(len(result["runs"]), 5)
+        self.assertFalse(any(run["reused_earlier_run"] for run in result["runs"]))
+        end = rc.load_manifest()["figures"]["fig5"]["bisection"]["end_gamma_t"]
+        sets = rc.read_json(os.path.join(result["runs"][0]["run_dir"], "fake_sets.json"))
+        self.assertEqual(float(sets["end_gamma_t"]), end)
+
+    def test_second_bisection_reuses_matching_runs_only(self):
+        self.assertEqual(self.bisect(threshold=0.3)[0].returncode, 0)
+        self.assertEqual(len(self.calls()), 5)
+        r, result = self.bisect(threshold=0.3)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(len(self.calls()), 5)  # nothing run again
+        self.assertTrue(all(run["reused_earlier_run"] for run in result["runs"]))
+        # A different end time is a different run: nothing is reused.
+        r, result = self.bisect(threshold=0.3, extra=["--set", "end_gamma_t=20"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(len(self.calls()), 10)
+        self.assertFalse(any(run["reused_earlier_run"] for run in result["runs"]))
+
+    def test_undetermined_run_stops_with_the_reason(self):
+        r, result = self.bisect(threshold=0.3, undetermined_above=0.32)
+        self.assertEqual(r.returncode, 1)
+        self.assertIsNone(result["alpha_transition"])
+        self.assertIn("undetermined", result["reason"])
+
+    def test_bracket_ends_on_one_side_is_reported(self):
+        r, result = self.bisect(threshold=10.0)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("bracket ends not on both sides", result["reason"])
+        self.assertEqual(len(result["runs"]), 2)
+
+
+if __name__ == "__main__":
+    unittest.main()
