@@ -38,6 +38,12 @@ foreach(tier IN LISTS REPRO_TIERS)
     set_tests_properties(repro.${tier}.run.${case} PROPERTIES
       FIXTURES_SETUP repro_${tier}_run_${case} FIXTURES_REQUIRED repro_${tier}_shape_n${n}
       LABELS "${label};${REPRO_${tier}_${case}_FIGS}" TIMEOUT ${REPRO_${tier}_TIMEOUT})
+    # Every case is accepted by rbc-run at this tier (input checks and cell placement only, 0.1 s).
+    add_test(NAME repro.${tier}.check.${case}
+      COMMAND ${RBC_PYTHON} ${REPRO_SCRIPTS}/run_case.py --root ${REPRO_ROOT} --bin-dir $<TARGET_FILE_DIR:rbc-run>
+              --tier ${tier} --case ${case} --check)
+    set_tests_properties(repro.${tier}.check.${case} PROPERTIES
+      FIXTURES_REQUIRED repro_${tier}_shape_n${n} LABELS "unit;${REPRO_${tier}_${case}_FIGS}" TIMEOUT 60)
     add_test(NAME repro.${tier}.analyze.${case}
       COMMAND rbc-analyze ${REPRO_ROOT}/${tier}/runs/${case} ${REPRO_${tier}_ANALYZE_ARGS})
     set_tests_properties(repro.${tier}.analyze.${case} PROPERTIES

@@ -85,7 +85,7 @@ def run_settings(manifest, tier, case_id, extra=None):
         sets["theta0_uniform_rad"] = float(keys.get("theta0_uniform_rad", 0.0)) * scale
     sets["dt_max_s"] = float(keys.get("dt_max_s", 4e-5)) * d0 / d0_case
     tier_case = manifest["cases"][case_id].get(tier, {})
-    if "end_gamma_t" in tier_case:
+    if "end_gamma_t" in tier_case and "end_gamma_t" not in (extra or {}):  # an explicit --set wins
         sets["end_gamma_t"] = tier_case["end_gamma_t"]
     for k, v in (extra or {}).items():
         if k not in sets:

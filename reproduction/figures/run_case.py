@@ -29,6 +29,8 @@ def main():
     p.add_argument("--case", required=True, help="case id from manifest.json")
     p.add_argument("--out", help="run directory (default: ROOT/TIER/runs/CASE)")
     p.add_argument("--set", action="append", default=[], help="extra key=value (e.g. alpha for the Fig. 5 bisection)")
+    p.add_argument("--check", action="store_true",
+                   help="only check that rbc-run accepts the case at this tier (rbc-run --check), writing nothing")
     p.add_argument("--continue", dest="extend", action="store_true",
                    help="continue the earlier run in DIR from its last checkpoint to this end_gamma_t")
     a = p.parse_args()
@@ -45,12 +47,16 @@ def main():
     shape = rc.shape_path(a.root, a.tier, particles)
     if not os.path.exists(shape):
         sys.exit("run_case.py: shape file %s missing (run rbc-shape --n %d first)" % (shape, particles))
-    out = a.out or rc.run_dir(a.root, a.tier, a.case)
-    os.makedirs(os.path.dirname(out), exist_ok=True)
     cmd = [os.path.join(a.bin_dir, "rbc-run"), os.path.join(rc.CASES_DIR, m["cases"][a.case]["file"]),
-           "--shape", shape, "--out", out, "--force", "--set", "progress_every_s=30"]
+           "--shape", shape, "--set", "progress_every_s=30"]
     for k, v in sets.items():
         cmd += ["--set", "%s=%r" % (k, v)]
+    if a.check:
+        print(" ".join(cmd + ["--check"]), flush=True)
+        sys.exit(subprocess.call(cmd + ["--check"]))
+    out = a.out or rc.run_dir(a.root, a.tier, a.case)
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    cmd += ["--out", out, "--force"]
     earlier = None
     if a.extend:
         earlier = rc.read_json(os.path.join(out, "repro_case.json"))

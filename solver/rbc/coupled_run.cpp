@@ -106,6 +106,12 @@ void run_coupled(const RunOptions& o, std::ostream& terminal) {
   PlacementReport placement;
   CoupledState initial = place_cell(p, channel, shape, placement);
   const std::uint64_t hash = run_hash(p, o.shape_file);
+  if (o.check_only) {
+    // A sweep is checked case by case before it is queued (a cluster job that dies on its
+    // input after hours in the queue is the cost this avoids).
+    terminal << "rbc-run --check: case and shape accepted; " << placement.text() << '\n';
+    return;
+  }
   std::optional<Checkpoint> restart;
   if (o.restart_dir) restart = read_checkpoint(*o.restart_dir, hash);
   const bool same_dir = o.restart_dir && std::filesystem::weakly_canonical(*o.restart_dir) ==

@@ -15,6 +15,7 @@ struct RunOptions {
   std::filesystem::path out_dir;
   std::optional<std::filesystem::path> restart_dir;
   bool force = false;
+  bool check_only = false; ///< validate case and shape, place the cell, report, write nothing
 };
 
 /// The result files a run writes into its directory (refused over unless --force).
@@ -24,7 +25,8 @@ const std::vector<std::string>& run_result_files();
 std::uint64_t run_hash(const CaseParameters& p, const std::filesystem::path& shape_file);
 
 /// Runs the case. InputError for bad input (before anything is written), NumericalError if the
-/// numerics fail (after writing a final output and the diagnostic to the log).
+/// numerics fail (after writing a final output and the diagnostic to the log). With check_only,
+/// stops after the input checks and the cell placement and prints the placement.
 void run_coupled(const RunOptions& options, std::ostream& terminal);
 
 } // namespace rbc::coupled

@@ -98,6 +98,11 @@ rbc_refusal(run_d0_nan rbc-run run "value nan is not finite" ARGS ${I}/nonfinite
 rbc_refusal(run_alpha_overflow rbc-run run "'1e400' could not be interpreted as a value" ARGS ${I}/nonfinite_alpha_overflow.toml ${S} ${run_over})
 rbc_refusal(run_set_end_minus_inf rbc-run run "'end_gamma_t' (--set end_gamma_t=-inf): value -inf is not finite" ARGS ${S} --set end_gamma_t=-inf ${run_over})
 rbc_refusal(run_d0_not_dividing_channel rbc-run run "must be a whole multiple" ARGS ${S} --set d0_m=3e-7 ${run_over})
+# rbc-run --check refuses the same input, and accepts a good case without writing anything.
+rbc_refusal(run_check_d0_not_dividing_channel rbc-run none "must be a whole multiple" ARGS ${S} --set d0_m=3e-7 --check)
+add_test(NAME reliability_check_accepts_good_case COMMAND rbc-run ${S} --set ca_b=0.05 --check)
+set_tests_properties(reliability_check_accepts_good_case PROPERTIES LABELS unit TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "rbc-run --check: case and shape accepted; placement: [0-9]+ plasma")
 # -- shape files
 rbc_refusal(run_shape_empty rbc-run run "is empty" ARGS --shape ${I}/shape_empty.csv ${run_over})
 rbc_refusal(run_shape_binary rbc-run run "is not a text CSV file" ARGS --shape ${good_run}/checkpoint.bin ${run_over})

@@ -118,5 +118,13 @@ class BisectTransition(unittest.TestCase):
         self.assertEqual(len(result["runs"]), 2)
 
 
+class RunSettings(unittest.TestCase):
+    def test_explicit_end_wins_over_the_tiers_end(self):
+        m = rc.load_manifest()
+        self.assertEqual(m["cases"]["alpha1_ca0.5"]["full"]["end_gamma_t"], 300)
+        self.assertEqual(rc.run_settings(m, "full", "alpha1_ca0.5")[0]["end_gamma_t"], 300)
+        self.assertEqual(rc.run_settings(m, "full", "alpha1_ca0.5", {"end_gamma_t": 2.0})[0]["end_gamma_t"], 2.0)
+
+
 if __name__ == "__main__":
     unittest.main()

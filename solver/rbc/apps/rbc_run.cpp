@@ -1,5 +1,6 @@
 // rbc-run: one red blood cell in shear flow, Tsubota & Wada, Phys. Rev. E 81, 011910 (2010).
 //   rbc-run [CASE.toml] --shape shape.csv [--set key=value]... --out DIR [--force] [--restart DIR]
+//   rbc-run [CASE.toml] --shape shape.csv [--set key=value]... --check
 //   rbc-run --help-keys
 #include "solver/common/error.hpp"
 #include "solver/rbc/case_reader.hpp"
@@ -13,13 +14,14 @@ int main(int argc, char** argv) {
   CLI::App app{"rbc-run: the coupled MPS model of one RBC in shear flow (Tsubota & Wada 2010)"};
   std::string case_file, shape_file, out_dir, restart_dir;
   std::vector<std::string> overrides;
-  bool force = false, help_keys = false;
+  bool force = false, help_keys = false, check_only = false;
   app.add_option("case", case_file, "case file (TOML); defaults are the paper's canonical case");
   app.add_option("--shape", shape_file, "membrane shape (shape.csv from rbc-shape)");
   app.add_option("--set", overrides, "override one case key: --set key=value (repeatable)");
   app.add_option("--out", out_dir, "result directory");
   app.add_flag("--force", force, "overwrite earlier results in --out");
   app.add_option("--restart", restart_dir, "continue from the checkpoint in this run directory");
+  app.add_flag("--check", check_only, "validate the case and shape and place the cell, then exit without writing");
   app.add_flag("--help-keys", help_keys, "list every case key with unit, default, range and meaning");
   try {
     app.parse(argc, argv);
@@ -32,13 +34,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     rbc::require(!shape_file.empty(), "--shape is required (the membrane shape, shape.csv)");
-    rbc::require(!out_dir.empty(), "--out is required (the result directory)");
+    rbc::require(check_only || !out_dir.empty(), "--out is required (the result directory)");
     rbc::coupled::RunOptions options;
     options.parameters = rbc::coupled::read_case(
         case_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(case_file), overrides);
     options.shape_file = shape_file;
     options.out_dir = out_dir;
     options.force = force;
+    options.check_only = check_only;
     if (!restart_dir.empty()) options.restart_dir = restart_dir;
     rbc::coupled::run_coupled(options, std::cout);
     return 0;
