@@ -119,7 +119,11 @@ add_test(NAME repro.quick.inconsistencies
   COMMAND ${RBC_PYTHON} ${REPRO_SCRIPTS}/check_inconsistencies.py)
 set_tests_properties(repro.quick.inconsistencies PROPERTIES LABELS "reproduction-quick;reproduction" TIMEOUT 60)
 
-# Fig. 5's bisection logic and its reuse of finished runs, with stand-in executables (seconds).
+# The scripts' logic with stand-in executables (seconds): Fig. 5's bisection and its reuse of
+# finished runs; run_case.py --continue and --check.
 add_test(NAME repro_bisect_transition
   COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_bisect_transition.py)
 set_tests_properties(repro_bisect_transition PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME repro_run_case
+  COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_run_case.py)
+set_tests_properties(repro_run_case PROPERTIES LABELS unit TIMEOUT 120)

@@ -4,51 +4,25 @@ fake rbc-analyze that classes a run as tumbling above a threshold alpha): the br
 transition lines, halves towards the threshold, an undetermined run stops it with the reason, and
 a second bisection reuses the finished runs whose settings match (and only those)."""
 import csv
-import json
 import os
 import subprocess
 import sys
 import tempfile
-import textwrap
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(os.path.dirname(HERE), "bisect_transition.py")
 sys.path.insert(0, os.path.dirname(HERE))
 import repro_common as rc  # noqa: E402
-
-FAKE_RUN = """#!%s
-import json, os, sys
-args = sys.argv[1:]
-out = args[args.index("--out") + 1]
-sets = dict(args[i + 1].split("=", 1) for i, x in enumerate(args) if x == "--set")
-os.makedirs(out, exist_ok=True)
-json.dump(sets, open(os.path.join(out, "fake_sets.json"), "w"))
-with open(os.path.join(os.path.dirname(os.path.dirname(out)), "calls.log"), "a") as f:
-    f.write(os.path.basename(out) + "\\n")
-"""
-
-FAKE_ANALYZE = """#!%s
-import json, os, sys
-run = sys.argv[1]
-alpha = float(json.load(open(os.path.join(run, "fake_sets.json")))["alpha"])
-threshold, undetermined_above = float(os.environ["FAKE_THRESHOLD"]), float(os.environ.get("FAKE_UNDETERMINED", "1e9"))
-motion = "undetermined" if alpha > undetermined_above else "tumbling" if alpha > threshold else "rotational-oscillation"
-json.dump({"motion": motion}, open(os.path.join(run, "summary.json"), "w"))
-"""
-
+sys.path.insert(0, HERE)
+import fake_executables  # noqa: E402
 
 class BisectTransition(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
         self.root = os.path.join(self.tmp.name, "results")
         self.bin = os.path.join(self.tmp.name, "bin")
-        os.makedirs(self.bin)
-        for name, text in (("rbc-run", FAKE_RUN), ("rbc-analyze", FAKE_ANALYZE)):
-            path = os.path.join(self.bin, name)
-            with open(path, "w") as f:
-                f.write(textwrap.dedent(text % sys.executable))
-            os.chmod(path, 0o755)
+        fake_executables.install(self.bin)
         m = rc.load_manifest()
         particles = rc.run_settings(m, "full", "alpha1_ca1")[1]
         shape = rc.shape_path(self.root, "full", particles)
@@ -72,9 +46,7 @@ class BisectTransition(unittest.TestCase):
         return r, result
 
     def calls(self):
-        path = os.path.join(rc.figure_dir(self.root, "full", "fig5"), "calls.log")
-        with open(path) if os.path.exists(path) else open(os.devnull) as f:
-            return f.read().split()
+        return fake_executables.calls(rc.figure_dir(self.root, "full", "fig5"))
 
     def test_bracket_halves_towards_the_threshold_and_runs_to_the_manifest_end(self):
         r, result = self.bisect(threshold=0.3)

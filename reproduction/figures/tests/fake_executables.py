@@ -1,0 +1,51 @@
+"""Stand-ins for rbc-run and rbc-analyze, so the reproduction scripts' logic can be tested in
+seconds. The fake rbc-run records its --set values (and --restart) in the run folder, writes a
+checkpoint.bin and logs each call; the fake rbc-analyze classes a run as tumbling when its alpha is
+above $FAKE_THRESHOLD (undetermined above $FAKE_UNDETERMINED)."""
+import os
+import sys
+import textwrap
+
+FAKE_RUN = """#!%s
+import json, os, sys
+args = sys.argv[1:]
+if "--check" in args:
+    sys.exit(0)
+out = args[args.index("--out") + 1]
+sets = dict(args[i + 1].split("=", 1) for i, x in enumerate(args) if x == "--set")
+if "--restart" in args:
+    sets["restarted_from"] = args[args.index("--restart") + 1]
+os.makedirs(out, exist_ok=True)
+json.dump(sets, open(os.path.join(out, "fake_sets.json"), "w"))
+open(os.path.join(out, "checkpoint.bin"), "w").close()
+with open(os.path.join(os.path.dirname(os.path.dirname(out)), "calls.log"), "a") as f:
+    f.write(os.path.basename(out) + "\\n")
+"""
+
+FAKE_ANALYZE = """#!%s
+import json, os, sys
+run = sys.argv[1]
+alpha = float(json.load(open(os.path.join(run, "fake_sets.json"))).get("alpha", 1.0))
+threshold, undetermined_above = float(os.environ.get("FAKE_THRESHOLD", "0.5")), float(os.environ.get("FAKE_UNDETERMINED", "1e9"))
+motion = "undetermined" if alpha > undetermined_above else "tumbling" if alpha > threshold else "rotational-oscillation"
+json.dump({"motion": motion}, open(os.path.join(run, "summary.json"), "w"))
+"""
+
+
+def install(bin_dir):
+    """Writes executable fake rbc-run and rbc-analyze into bin_dir."""
+    os.makedirs(bin_dir, exist_ok=True)
+    for name, text in (("rbc-run", FAKE_RUN), ("rbc-analyze", FAKE_ANALYZE)):
+        path = os.path.join(bin_dir, name)
+        with open(path, "w") as f:
+            f.write(textwrap.dedent(text % sys.executable))
+        os.chmod(path, 0o755)
+
+
+def calls(folder):
+    """The run folders the fake rbc-run was called for, in order, from folder/calls.log."""
+    path = os.path.join(folder, "calls.log")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return f.read().split()

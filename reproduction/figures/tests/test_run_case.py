@@ -1,0 +1,80 @@
+#!/usr/bin/python3
+"""run_case.py with a stand-in rbc-run: a run records its settings and wall time; --continue
+extends it from its checkpoint (rbc-run --restart into the same folder) with the wall times added,
+and refuses, naming the folder or key, when there is nothing to continue, the earlier run already
+reached the end, or a setting other than end_gamma_t differs; --check writes nothing."""
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(os.path.dirname(HERE), "run_case.py")
+sys.path.insert(0, os.path.dirname(HERE))
+import repro_common as rc  # noqa: E402
+sys.path.insert(0, HERE)
+import fake_executables  # noqa: E402
+
+CASE = "alpha1_ca0.5"  # its full-tier end is 300 in the manifest
+
+
+class RunCase(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.root = os.path.join(self.tmp.name, "results")
+        self.bin = os.path.join(self.tmp.name, "bin")
+        fake_executables.install(self.bin)
+        m = rc.load_manifest()
+        shape = rc.shape_path(self.root, "full", rc.run_settings(m, "full", CASE)[1])
+        os.makedirs(os.path.dirname(shape))
+        open(shape, "w").close()
+        self.run_dir = rc.run_dir(self.root, "full", CASE)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def run_case(self, *extra):
+        return subprocess.run([sys.executable, SCRIPT, "--root", self.root, "--bin-dir", self.bin, "--tier", "full",
+                               "--case", CASE] + list(extra), capture_output=True, text=True)
+
+    def meta(self):
+        return rc.read_json(os.path.join(self.run_dir, "repro_case.json"))
+
+    def test_continue_extends_the_run_and_adds_the_wall_times(self):
+        r = self.run_case("--set", "end_gamma_t=200")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        first = self.meta()
+        self.assertEqual(first["set"]["end_gamma_t"], 200.0)
+        r = self.run_case("--continue")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        second = self.meta()
+        self.assertEqual(second["set"]["end_gamma_t"], 300)
+        self.assertEqual(second["continued"]["from_end_gamma_t"], 200.0)
+        self.assertAlmostEqual(second["continued"]["earlier_wall_time_s"], first["wall_time_s"])
+        self.assertGreater(second["wall_time_s"], first["wall_time_s"])
+        sets = rc.read_json(os.path.join(self.run_dir, "fake_sets.json"))
+        self.assertEqual(sets["restarted_from"], self.run_dir)
+
+    def test_continue_refusals_name_the_problem(self):
+        r = self.run_case("--continue")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("needs an earlier run", r.stderr)
+        self.assertIn(self.run_dir, r.stderr)
+        self.assertEqual(self.run_case().returncode, 0)  # to the manifest's end, 300
+        r = self.run_case("--continue")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("already reached end_gamma_t = 300", r.stderr)
+        self.assertEqual(self.run_case("--set", "end_gamma_t=200").returncode, 0)
+        r = self.run_case("--continue", "--set", "alpha=0.5")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("'alpha' was None in the earlier run", r.stderr)
+
+    def test_check_writes_nothing(self):
+        r = self.run_case("--check")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertFalse(os.path.exists(self.run_dir))
+
+
+if __name__ == "__main__":
+    unittest.main()
