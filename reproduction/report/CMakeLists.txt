@@ -12,3 +12,5 @@ endforeach()
 # The archive that lets a tier longer than one session be completed over several.
 add_test(NAME report_archive_runs COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_archive_runs.py)
 set_tests_properties(report_archive_runs PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME report_la_spectrum COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_la_spectrum.py)
+set_tests_properties(report_la_spectrum PROPERTIES LABELS unit TIMEOUT 60)
