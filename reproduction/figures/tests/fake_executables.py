@@ -6,6 +6,9 @@ import os
 import sys
 import textwrap
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import repro_common as rc  # noqa: E402
+
 FAKE_RUN = """#!%s
 import json, os, sys
 args = sys.argv[1:]
@@ -40,6 +43,17 @@ def install(bin_dir):
         with open(path, "w") as f:
             f.write(textwrap.dedent(text % sys.executable))
         os.chmod(path, 0o755)
+
+
+def fake_tree(folder, case):
+    """A results root and a bin folder under `folder`, with the fakes installed and an (empty)
+    full-tier shape file for `case`'s membrane particle count; returns (root, bin_dir)."""
+    root, bin_dir = os.path.join(folder, "results"), os.path.join(folder, "bin")
+    install(bin_dir)
+    shape = rc.shape_path(root, "full", rc.run_settings(rc.load_manifest(), "full", case)[1])
+    os.makedirs(os.path.dirname(shape))
+    open(shape, "w").close()
+    return root, bin_dir
 
 
 def calls(folder):

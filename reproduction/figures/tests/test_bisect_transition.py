@@ -17,17 +17,11 @@ import repro_common as rc  # noqa: E402
 sys.path.insert(0, HERE)
 import fake_executables  # noqa: E402
 
+
 class BisectTransition(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
-        self.root = os.path.join(self.tmp.name, "results")
-        self.bin = os.path.join(self.tmp.name, "bin")
-        fake_executables.install(self.bin)
-        m = rc.load_manifest()
-        particles = rc.run_settings(m, "full", "alpha1_ca1")[1]
-        shape = rc.shape_path(self.root, "full", particles)
-        os.makedirs(os.path.dirname(shape))
-        open(shape, "w").close()
+        self.root, self.bin = fake_executables.fake_tree(self.tmp.name, "alpha1_ca1")
         lines = os.path.join(rc.figure_dir(self.root, "full", "fig5"), "lines", "transition_lines.csv")
         os.makedirs(os.path.dirname(lines))
         with open(lines, "w", newline="") as f:

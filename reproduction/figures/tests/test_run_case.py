@@ -22,13 +22,7 @@ CASE = "alpha1_ca0.5"  # its full-tier end is 300 in the manifest
 class RunCase(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
-        self.root = os.path.join(self.tmp.name, "results")
-        self.bin = os.path.join(self.tmp.name, "bin")
-        fake_executables.install(self.bin)
-        m = rc.load_manifest()
-        shape = rc.shape_path(self.root, "full", rc.run_settings(m, "full", CASE)[1])
-        os.makedirs(os.path.dirname(shape))
-        open(shape, "w").close()
+        self.root, self.bin = fake_executables.fake_tree(self.tmp.name, CASE)
         self.run_dir = rc.run_dir(self.root, "full", CASE)
 
     def tearDown(self):
