@@ -25,15 +25,11 @@ def reused_summary(m, tier, base_id, run, sets_list):
     """The summary of an earlier, finished run in `run` made with exactly these settings (from this
     build tree or restored by archive_runs.py), or None. Matching is on run_case.py's full --set
     list, so a changed resolution, end time or transition line (hence alpha) never reuses it."""
-    extra = {}
-    for kv in sets_list:
-        k, _, v = kv.partition("=")
-        extra[k] = float(v)
     meta = rc.read_json(os.path.join(run, "repro_case.json"))
     summary = rc.read_json(os.path.join(run, "summary.json"))
     if meta is None or summary is None or meta.get("case") != base_id or meta.get("tier") != tier:
         return None
-    return summary if meta.get("set") == rc.run_settings(m, tier, base_id, extra)[0] else None
+    return summary if meta.get("set") == rc.run_settings(m, tier, base_id, rc.parse_sets(sets_list))[0] else None
 
 
 def classify(a, m, base_id, alpha, analyze_args, end_gamma_t):
@@ -53,8 +49,9 @@ def classify(a, m, base_id, alpha, analyze_args, end_gamma_t):
         s = rc.read_json(os.path.join(run, "summary.json")) or {}
     else:
         print("bisect_transition.py: reusing the finished run %s (same settings)" % run, flush=True)
-    m_ = s.get("motion", "undetermined")
-    cls = "tumbling" if m_ == "tumbling" else "tank-treading side" if m_ in ("tank-treading", "rotational-oscillation") else m_
+    motion = s.get("motion", "undetermined")
+    cls = ("tumbling" if motion == "tumbling" else
+           "tank-treading side" if motion in ("tank-treading", "rotational-oscillation") else motion)
     return cls, run, reused
 
 

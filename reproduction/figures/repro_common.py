@@ -71,6 +71,15 @@ def particles_needed(manifest, tier, case_ids):
     return sorted({resolution(manifest, tier, load_case_toml(manifest, c))[1] for c in case_ids})
 
 
+def parse_sets(sets_list):
+    """run_case.py's --set key=value list as {key: float}; a later key wins."""
+    extra = {}
+    for kv in sets_list:
+        k, _, v = kv.partition("=")
+        extra[k] = float(v)
+    return extra
+
+
 def run_settings(manifest, tier, case_id, extra=None):
     """The --set overrides that run case_id in tier (see the resolution rule above)."""
     keys = dict(load_case_toml(manifest, case_id))

@@ -39,11 +39,7 @@ def main():
         sys.exit("run_case.py: unknown --tier '%s' (known: %s)" % (a.tier, ", ".join(m["tiers"])))
     if a.case not in m["cases"]:
         sys.exit("run_case.py: unknown --case '%s' (not in %s)" % (a.case, rc.MANIFEST))
-    extra = {}
-    for kv in a.set:
-        k, _, v = kv.partition("=")
-        extra[k] = float(v)
-    sets, particles, physical = rc.run_settings(m, a.tier, a.case, extra)
+    sets, particles, physical = rc.run_settings(m, a.tier, a.case, rc.parse_sets(a.set))
     shape = rc.shape_path(a.root, a.tier, particles)
     if not os.path.exists(shape):
         sys.exit("run_case.py: shape file %s missing (run rbc-shape --n %d first)" % (shape, particles))
