@@ -17,6 +17,7 @@ and the spring constants are rescaled so that the *continuum* moduli stay fixed:
     theta0_uniform_rad * s keeps the natural curvature (2 pi/N stays 2 pi/N).
   - time-step cap dt_max_s scales with d0 (the Courant step d0/u0 does by itself).
 """
+import hashlib
 import json
 import math
 import os
@@ -122,6 +123,31 @@ def write_json_atomically(path, data):
         json.dump(data, f, indent=1, sort_keys=True)
         f.write("\n")
     os.replace(tmp, path)
+
+
+# The sources a run's result depends on (the report and tests do not change a run).
+RUN_SOURCES = ["solver", "shape_prep", "reproduction", "CMakeLists.txt",
+               ":!reproduction/report", ":!*/tests/*", ":!*__pycache__*"]
+
+
+def source_fingerprint():
+    """A hash of the content of the run sources as they are on disk (committed or not), or None
+    without git. Two runs with the same fingerprint were made from the same code, so a run
+    interrupted under one fingerprint may be resumed under it (run_case.py) and no other."""
+    try:
+        files = subprocess.check_output(["git", "-C", SOURCE_ROOT, "ls-files", "-z", "--cached", "--others",
+                                         "--exclude-standard", "--"] + RUN_SOURCES,
+                                        stderr=subprocess.DEVNULL).split(b"\0")
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    h = hashlib.sha1()
+    for rel in sorted(f for f in files if f):
+        path = os.path.join(SOURCE_ROOT, os.fsdecode(rel))
+        if os.path.isfile(path):  # a file deleted but not yet committed is simply absent
+            h.update(rel + b"\0")
+            with open(path, "rb") as f:
+                h.update(hashlib.sha1(f.read()).digest())
+    return h.hexdigest()[:16]
 
 
 def source_commit():

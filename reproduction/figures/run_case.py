@@ -10,6 +10,14 @@ successful run, and the wall time, so verdicts and the report can read them back
 manifest's end was raised) from its final checkpoint, instead of starting again: rbc-run
 --restart gives the same result as an uninterrupted run (verification/reliability). Every
 --set value other than end_gamma_t must equal the earlier run's; the wall times are added.
+
+A run that was interrupted (killed, a session or a cluster job's time limit ended) is resumed from
+its last checkpoint when run_case.py is called again for the same folder, instead of starting
+again, if it was started with the same --set list from the same run sources (repro_common.
+source_fingerprint); rbc-run --restart checks the case hash once more. --fresh starts afresh.
+Before a run, DIR/repro_case.partial.json records what resuming needs; it becomes
+repro_case.json when the run succeeds. The wall time of a resumed run counts each earlier
+attempt up to its last checkpoint (the work after it was lost and is done again).
 """
 import argparse
 import os
@@ -33,7 +41,11 @@ def main():
                    help="only check that rbc-run accepts the case at this tier (rbc-run --check), writing nothing")
     p.add_argument("--continue", dest="extend", action="store_true",
                    help="continue the earlier run in DIR from its last checkpoint to this end_gamma_t")
+    p.add_argument("--fresh", action="store_true",
+                   help="start afresh even if DIR holds an interrupted run of the same settings")
     a = p.parse_args()
+    if a.fresh and a.extend:
+        sys.exit("run_case.py: --fresh and --continue exclude each other")
     m = rc.load_manifest()
     if a.tier not in m["tiers"]:
         sys.exit("run_case.py: unknown --tier '%s' (known: %s)" % (a.tier, ", ".join(m["tiers"])))
@@ -70,27 +82,74 @@ def main():
             sys.exit("run_case.py: --continue: the earlier run in %s already reached end_gamma_t = %g (now %g)"
                      % (out, old_end, new_end))
         cmd += ["--restart", out]
+    partial_path = os.path.join(out, "repro_case.partial.json")
+    partial = None if a.extend else {"case": a.case, "tier": a.tier, "set": sets,
+                                     "source_fingerprint": rc.source_fingerprint(),
+                                     "earlier_wall_time_s": 0.0, "attempts": 1}
+    interrupted = None if a.extend or a.fresh else resumable(out, partial)
+    if interrupted is not None:
+        cmd += ["--restart", out]
+        partial["earlier_wall_time_s"] = interrupted["earlier_wall_time_s"] + max(
+            0.0, os.path.getmtime(os.path.join(out, "checkpoint.bin")) - interrupted["attempt_started"])
+        partial["attempts"] = interrupted["attempts"] + 1
+        print("run_case.py: resuming the interrupted run in %s from its last checkpoint (attempt %d)"
+              % (out, partial["attempts"]), flush=True)
     print(" ".join(cmd), flush=True)
     # A rerun must not leave the previous run's results looking like its own (rbc-run --force
     # keeps files it does not write, and a failed analysis would leave the old summary).
     # (A continuation keeps repro_case.json until it succeeds, so a failed one can be retried.)
-    for stale in ("summary.json",) if a.extend else ("summary.json", "repro_case.json"):
+    # A fresh start also drops an old checkpoint, so that if it is interrupted before its first
+    # one, no later call resumes from a checkpoint this run did not write.
+    stale_files = ("summary.json",) if a.extend or interrupted else ("summary.json", "repro_case.json", "checkpoint.bin")
+    for stale in stale_files:
         if os.path.exists(os.path.join(out, stale)):
             os.remove(os.path.join(out, stale))
     commit = rc.source_commit()  # before the run: a commit made while it runs is not its source
     start = time.time()
+    if partial is not None:
+        partial["attempt_started"] = start
+        os.makedirs(out, exist_ok=True)
+        rc.write_json_atomically(partial_path, partial)
     rc_code = subprocess.call(cmd)
     wall = time.time() - start
     if rc_code != 0:
         sys.exit(rc_code)
     meta = {"case": a.case, "tier": a.tier, "case_file": m["cases"][a.case]["file"],
             "set": sets, "physical": physical, "wall_time_s": wall, "commit": commit}
+    if interrupted is not None:
+        meta["wall_time_s"] = wall + partial["earlier_wall_time_s"]
+        meta["resumed"] = {"attempts": partial["attempts"],
+                           "earlier_wall_time_s_to_last_checkpoint": partial["earlier_wall_time_s"]}
     if earlier is not None:
         meta["wall_time_s"] = wall + float(earlier.get("wall_time_s", 0))
         meta["continued"] = {"from_end_gamma_t": old_end,
                              "earlier_commit": earlier.get("commit"), "earlier_wall_time_s": earlier.get("wall_time_s")}
     rc.write_json_atomically(os.path.join(out, "repro_case.json"), meta)
+    if partial is not None:
+        os.remove(partial_path)
     print("run_case.py: %s (%s) done in %.1f s" % (a.case, a.tier, wall))
+
+
+def resumable(out, partial):
+    """The record of an interrupted run in `out` that may be resumed with these settings, or None
+    (saying why when there is a record that may not)."""
+    earlier = rc.read_json(os.path.join(out, "repro_case.partial.json"))
+    if earlier is None:
+        return None
+    if not os.path.exists(os.path.join(out, "checkpoint.bin")):
+        return None  # interrupted before its first checkpoint: nothing to resume
+    why = None
+    if os.path.exists(os.path.join(out, "repro_case.json")):
+        why = "it has a finished run's repro_case.json too"
+    elif any(earlier.get(k) != partial[k] for k in ("case", "tier", "set")):
+        why = "it was started with other settings (%r)" % (earlier.get("set"),)
+    elif partial["source_fingerprint"] is None or earlier.get("source_fingerprint") != partial["source_fingerprint"]:
+        why = "its run sources differ from this checkout's (fingerprint %s, now %s)" % (
+            earlier.get("source_fingerprint"), partial["source_fingerprint"])
+    if why:
+        print("run_case.py: not resuming the interrupted run in %s: %s; starting afresh" % (out, why), flush=True)
+        return None
+    return earlier
 
 
 if __name__ == "__main__":

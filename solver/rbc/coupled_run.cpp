@@ -97,7 +97,7 @@ std::uint64_t run_hash(const CaseParameters& p, const std::filesystem::path& sha
   return h;
 }
 
-void run_coupled(const RunOptions& o, std::ostream& terminal) {
+int run_coupled(const RunOptions& o, std::ostream& terminal) {
   const CaseParameters& p = o.parameters;
   // ---- Everything that can fail on input, before anything is written. ----
   const membrane::ShapeFile shape = membrane::read_shape_file(o.shape_file);
@@ -110,7 +110,7 @@ void run_coupled(const RunOptions& o, std::ostream& terminal) {
     // A sweep is checked case by case before it is queued (a cluster job that dies on its
     // input after hours in the queue is the cost this avoids).
     terminal << "rbc-run --check: case and shape accepted; " << placement.text() << '\n';
-    return;
+    return 0;
   }
   std::optional<Checkpoint> restart;
   if (o.restart_dir) restart = read_checkpoint(*o.restart_dir, hash);
@@ -228,7 +228,7 @@ void run_coupled(const RunOptions& o, std::ostream& terminal) {
       checkpoint();
       log.line("signal " + std::to_string(stop_signal.load()) + ": checkpoint written at step " +
                std::to_string(s.step) + "; continue with --restart " + o.out_dir.string());
-      return;
+      return stop_signal.load();
     }
   }
   if (tty) terminal << '\n';
@@ -239,6 +239,7 @@ void run_coupled(const RunOptions& o, std::ostream& terminal) {
            fixed(steps ? step_ms_sum / static_cast<double>(steps) : 0.0, 1) + " ms per step (" +
            fixed(steps ? solve_ms_sum / static_cast<double>(steps) : 0.0, 1) + " ms in the sparse solve), " +
            std::to_string(step.unknowns()) + " unknowns");
+  return 0;
 }
 
 } // namespace rbc::coupled

@@ -27,6 +27,8 @@ std::uint64_t run_hash(const CaseParameters& p, const std::filesystem::path& sha
 /// Runs the case. InputError for bad input (before anything is written), NumericalError if the
 /// numerics fail (after writing a final output and the diagnostic to the log). With check_only,
 /// stops after the input checks and the cell placement and prints the placement.
-void run_coupled(const RunOptions& options, std::ostream& terminal);
+/// Returns 0 when the run reached end_gamma_t (or with check_only), or the number of the signal
+/// (SIGTERM, SIGINT) that stopped it early, after a checkpoint to continue from was written.
+int run_coupled(const RunOptions& options, std::ostream& terminal);
 
 } // namespace rbc::coupled

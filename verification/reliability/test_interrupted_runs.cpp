@@ -304,7 +304,7 @@ TEST(ReferenceRun, Uninterrupted) {
 
 class StopSignal : public ::testing::TestWithParam<int> {};
 
-TEST_P(StopSignal, WritesCheckpointExitsCleanlyAndRestartsExactly) {
+TEST_P(StopSignal, WritesCheckpointExitsWithTheSignalsStatusAndRestartsExactly) {
   const int sig = GetParam();
   const fs::path dir = fresh_dir(std::string("signal_") + std::to_string(sig));
   const fs::path log = dir.parent_path() / (dir.filename().string() + ".log");
@@ -313,7 +313,11 @@ TEST_P(StopSignal, WritesCheckpointExitsCleanlyAndRestartsExactly) {
   ASSERT_TRUE(signal_when(pid, sig, [&] { return data_rows(dir / "angles.csv") >= 10; }));
   const int status = wait_for(pid, 120);
   ASSERT_TRUE(WIFEXITED(status)) << describe(status) << "\n" << read_text(log);
-  EXPECT_EQ(WEXITSTATUS(status), 0) << read_text(log);
+  // Stopped early is not success (a batch system or CTest must not take it for a finished run),
+  // and not a crash either: the status a shell gives a signal, after an orderly exit.
+  EXPECT_EQ(WEXITSTATUS(status), 128 + sig) << read_text(log);
+  EXPECT_NE(read_text(log).find("stopped by signal " + std::to_string(sig) + " before end_gamma_t"), std::string::npos)
+      << read_text(log);
   EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
   const std::string run_log = read_text(dir / "run.log");
   EXPECT_NE(run_log.find("signal " + std::to_string(sig) + ": checkpoint written"), std::string::npos) << run_log;

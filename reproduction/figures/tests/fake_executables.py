@@ -1,6 +1,7 @@
 """Stand-ins for rbc-run and rbc-analyze, so the reproduction scripts' logic can be tested in
 seconds. The fake rbc-run records its --set values (and --restart) in the run folder, writes a
-checkpoint.bin and logs each call; the fake rbc-analyze classes a run as tumbling when its alpha is
+checkpoint.bin and logs each call (and exits 143 after the checkpoint, as if killed, when
+$FAKE_INTERRUPT is set); the fake rbc-analyze classes a run as tumbling when its alpha is
 above $FAKE_THRESHOLD (undetermined above $FAKE_UNDETERMINED)."""
 import os
 import sys
@@ -23,6 +24,8 @@ json.dump(sets, open(os.path.join(out, "fake_sets.json"), "w"))
 open(os.path.join(out, "checkpoint.bin"), "w").close()
 with open(os.path.join(os.path.dirname(os.path.dirname(out)), "calls.log"), "a") as f:
     f.write(os.path.basename(out) + "\\n")
+if os.environ.get("FAKE_INTERRUPT"):  # killed after its first checkpoint, as by SIGTERM
+    sys.exit(143)
 """
 
 FAKE_ANALYZE = """#!%s

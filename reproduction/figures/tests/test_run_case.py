@@ -2,7 +2,8 @@
 """run_case.py with a stand-in rbc-run: a run records its settings and wall time; --continue
 extends it from its checkpoint (rbc-run --restart into the same folder) with the wall times added,
 and refuses, naming the folder or key, when there is nothing to continue, the earlier run already
-reached the end, or a setting other than end_gamma_t differs; --check writes nothing."""
+reached the end, or a setting other than end_gamma_t differs; an interrupted run is resumed from its
+checkpoint unless its settings or run sources differ or --fresh is given; --check writes nothing."""
 import os
 import subprocess
 import sys
@@ -63,6 +64,58 @@ class RunCase(unittest.TestCase):
         r = self.run_case("--continue", "--set", "alpha=0.5")
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("'alpha' was None in the earlier run", r.stderr)
+
+    def interrupted_run(self, *extra):
+        r = subprocess.run([sys.executable, SCRIPT, "--root", self.root, "--bin-dir", self.bin, "--tier", "full",
+                            "--case", CASE] + list(extra), capture_output=True, text=True,
+                           env=dict(os.environ, FAKE_INTERRUPT="1"))
+        self.assertEqual(r.returncode, 143, r.stderr)
+        self.assertIsNone(self.meta())
+        self.assertTrue(os.path.exists(os.path.join(self.run_dir, "repro_case.partial.json")))
+
+    def restarted(self):
+        return "restarted_from" in rc.read_json(os.path.join(self.run_dir, "fake_sets.json"))
+
+    def test_an_interrupted_run_is_resumed_from_its_checkpoint(self):
+        self.interrupted_run()
+        self.interrupted_run()  # a second interruption, resumed too
+        self.assertTrue(self.restarted())
+        r = self.run_case()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("resuming the interrupted run in %s" % self.run_dir, r.stdout)
+        self.assertTrue(self.restarted())
+        meta = self.meta()
+        self.assertEqual(meta["resumed"]["attempts"], 3)
+        self.assertGreaterEqual(meta["wall_time_s"], meta["resumed"]["earlier_wall_time_s_to_last_checkpoint"])
+        self.assertFalse(os.path.exists(os.path.join(self.run_dir, "repro_case.partial.json")))
+        # A finished run is not resumed: calling again runs it afresh.
+        self.assertEqual(self.run_case().returncode, 0)
+        self.assertFalse(self.restarted())
+        self.assertNotIn("resumed", self.meta())
+
+    def test_an_interrupted_run_of_other_settings_or_with_fresh_starts_afresh(self):
+        self.interrupted_run("--set", "alpha=0.5")
+        r = self.run_case()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("not resuming the interrupted run in %s: it was started with other settings" % self.run_dir,
+                      r.stdout)
+        self.assertFalse(self.restarted())
+        self.interrupted_run()
+        self.assertEqual(self.run_case("--fresh").returncode, 0)
+        self.assertFalse(self.restarted())
+        self.assertNotIn("resumed", self.meta())
+
+    def test_an_interrupted_run_of_other_sources_starts_afresh(self):
+        self.interrupted_run()
+        partial_path = os.path.join(self.run_dir, "repro_case.partial.json")
+        partial = rc.read_json(partial_path)
+        self.assertEqual(partial["source_fingerprint"], rc.source_fingerprint())
+        partial["source_fingerprint"] = "0123456789abcdef"
+        rc.write_json_atomically(partial_path, partial)
+        r = self.run_case()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("its run sources differ from this checkout's (fingerprint 0123456789abcdef", r.stdout)
+        self.assertFalse(self.restarted())
 
     def test_check_writes_nothing(self):
         r = self.run_case("--check")

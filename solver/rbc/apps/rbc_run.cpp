@@ -2,6 +2,8 @@
 //   rbc-run [CASE.toml] --shape shape.csv [--set key=value]... --out DIR [--force] [--restart DIR]
 //   rbc-run [CASE.toml] --shape shape.csv [--set key=value]... --check
 //   rbc-run --help-keys
+// Exit status: 0 done (end_gamma_t reached), 2 bad input, 3 numerical failure, 1 other error,
+// 128 + N stopped by signal N (SIGTERM, SIGINT) after writing a checkpoint.
 #include "solver/common/error.hpp"
 #include "solver/rbc/case_reader.hpp"
 #include "solver/rbc/coupled_run.hpp"
@@ -43,7 +45,13 @@ int main(int argc, char** argv) {
     options.force = force;
     options.check_only = check_only;
     if (!restart_dir.empty()) options.restart_dir = restart_dir;
-    rbc::coupled::run_coupled(options, std::cout);
+    if (const int sig = rbc::coupled::run_coupled(options, std::cout); sig != 0) {
+      // Not a success: whoever waits for the run (a shell, CTest, Snakemake, a batch job at its
+      // time limit) must see that it ended before end_gamma_t. 128 + N as a shell reports a signal.
+      std::cerr << "rbc-run: stopped by signal " << sig << " before end_gamma_t; checkpoint written, continue with"
+                << " --restart " << out_dir << '\n';
+      return 128 + sig;
+    }
     return 0;
   } catch (const rbc::InputError& e) {
     std::cerr << "rbc-run: error: " << e.what() << '\n';
