@@ -14,3 +14,5 @@ add_test(NAME report_archive_runs COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_D
 set_tests_properties(report_archive_runs PROPERTIES LABELS unit TIMEOUT 120)
 add_test(NAME report_la_spectrum COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_la_spectrum.py)
 set_tests_properties(report_la_spectrum PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME report_window_metrics COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_window_metrics.py)
+set_tests_properties(report_window_metrics PROPERTIES LABELS unit TIMEOUT 60)
