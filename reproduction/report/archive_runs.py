@@ -6,11 +6,13 @@ longer than one working session can be completed over several, and its report re
           files the report reads (summary.json, repro_case.json), the effective case.toml,
           the run log, and angles.csv thinned to every --every-th row and to the columns the
           plots and the conservation checks use, into DEST/CASE/; and the same for every Fig. 5
-          bisection run under ROOT/TIER/figures/fig5/runs, into fig5_runs/RUN/ beside DEST. The
+          bisection run under ROOT/TIER/figures/fig5/runs, into fig5_runs/RUN/ beside DEST, and
+          for every finished numerical-study run under ROOT/TIER/studies, into studies/RUN/. The
           run's provenance (the commit run_case.py recorded, else --commit; the time the run
           ended) is added to the archived repro_case.json.
   restore copies the archive back into ROOT/TIER/runs/CASE/ (and fig5_runs into
-          ROOT/TIER/figures/fig5/runs/RUN/) for every run whose folder is missing or empty, so
+          ROOT/TIER/figures/fig5/runs/RUN/, studies into ROOT/TIER/studies/RUN/) for every run
+          whose folder is missing or empty, so
           nothing of the build tree (a finished run, one in progress, a checkpoint) is ever
           replaced by an archived result; restored repro_case.json files keep their "archived"
           record, which the report lists. bisect_transition.py reuses a restored bisection run
@@ -82,25 +84,32 @@ def replace_dir(staged, final):
 
 
 BISECTION_RUN = re.compile(r"^ca[0-9.e+-]+_alpha[0-9.e+-]+$")  # bisect_transition.py's run folder names
+STUDY_RUN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")  # any plain folder name
 
 
 def collections(a, m):
-    """(what, build-tree folder, archive folder, accepts(name)) for the tier's case runs and its
-    Fig. 5 bisection runs."""
-    return [("case", os.path.join(rc.tier_dir(a.root, a.tier), "runs"), a.dest, lambda name: name in m["cases"]),
+    """(what, build-tree folder, archive folder, accepts(name), file that marks a finished run) for
+    the tier's case runs, its Fig. 5 bisection runs and its numerical-study runs (run_case.py
+    --out ROOT/TIER/studies/NAME: finished once run_case.py wrote repro_case.json; they are read
+    with window_metrics.py, not analysed)."""
+    beside = os.path.dirname(os.path.abspath(a.dest))
+    return [("case", os.path.join(rc.tier_dir(a.root, a.tier), "runs"), a.dest, lambda name: name in m["cases"],
+             "summary.json"),
             ("Fig. 5 bisection run", os.path.join(rc.figure_dir(a.root, a.tier, "fig5"), "runs"),
-             os.path.join(os.path.dirname(os.path.abspath(a.dest)), "fig5_runs"), BISECTION_RUN.match)]
+             os.path.join(beside, "fig5_runs"), BISECTION_RUN.match, "summary.json"),
+            ("study run", os.path.join(rc.tier_dir(a.root, a.tier), "studies"), os.path.join(beside, "studies"),
+             STUDY_RUN.match, "repro_case.json")]
 
 
 def save_run(a, src, dst):
     """Archives one finished run; False for a run that was itself restored from the archive."""
     meta = rc.read_json(os.path.join(src, "repro_case.json"))
     if meta is None:
-        fail("%s has a summary.json but no readable repro_case.json" % src)
+        fail("%s has no readable repro_case.json" % src)
     if "archived" in meta:
         return False  # restored from the archive, not a run of this build
     if not os.path.exists(os.path.join(src, "angles.csv")):
-        fail("%s has a summary.json but no angles.csv" % src)
+        fail("%s has no angles.csv" % src)
     staged = dst + ".tmp"
     shutil.rmtree(staged, ignore_errors=True)
     os.makedirs(staged)
@@ -125,12 +134,12 @@ def save(a, m):
     runs = os.path.join(rc.tier_dir(a.root, a.tier), "runs")
     if not os.path.isdir(runs):
         fail("no run directory %s (run the tier first)" % runs)
-    for what, build, archive, accepts in collections(a, m):
+    for what, build, archive, accepts, finished in collections(a, m):
         saved = []
         names = sorted(os.listdir(build)) if os.path.isdir(build) else []
         for name in names:
             src = os.path.join(build, name)
-            if accepts(name) and os.path.exists(os.path.join(src, "summary.json")):
+            if accepts(name) and os.path.exists(os.path.join(src, finished)):
                 os.makedirs(archive, exist_ok=True)
                 if save_run(a, src, os.path.join(archive, name)):
                     saved.append(name)
@@ -140,9 +149,9 @@ def save(a, m):
 def restore(a, m):
     if not os.path.isdir(a.dest):
         fail("no archive %s" % a.dest)
-    for what, build, archive, accepts in collections(a, m):
+    for what, build, archive, accepts, _ in collections(a, m):
         if not os.path.isdir(archive):
-            continue  # no bisection run archived yet
+            continue  # no bisection or study run archived yet
         restored, kept = [], []
         for name in sorted(os.listdir(archive)):
             src = os.path.join(archive, name)

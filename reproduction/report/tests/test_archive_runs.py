@@ -140,6 +140,22 @@ class ArchiveRuns(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("fig5_runs/alpha1_ca5", r.stderr)
 
+    def test_study_runs_are_archived_once_finished_without_a_summary(self):
+        write_run(self.root, "alpha1_ca5")
+        study = write_run(self.root, "uniform_ca0.5_courant0.5", folder=("studies",))
+        os.remove(os.path.join(study, "summary.json"))  # study runs are read with window_metrics.py
+        unfinished = write_run(self.root, "interrupted", folder=("studies",))
+        os.remove(os.path.join(unfinished, "repro_case.json"))
+        r = run("save", "--root", self.root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        studies = os.path.join(self.tmp.name, "studies")
+        self.assertEqual(os.listdir(studies), ["uniform_ca0.5_courant0.5"])
+        fresh_root = os.path.join(self.tmp.name, "fresh")
+        os.makedirs(os.path.join(fresh_root, "full", "runs"))
+        r = run("restore", "--root", fresh_root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("angles.csv", os.listdir(os.path.join(fresh_root, "full", "studies", "uniform_ca0.5_courant0.5")))
+
     def test_bad_input_names_the_value(self):
         r = run("save", "--root", os.path.join(self.tmp.name, "nowhere"), "--dest", self.archive)
         self.assertEqual(r.returncode, 2)
