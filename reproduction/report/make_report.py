@@ -18,6 +18,9 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "figures"))
 import repro_common as rc  # noqa: E402
+from window_metrics import window_metrics  # noqa: E402
+
+STUDY_WINDOW = (30.0, 80.0)  # gamma_t window of the study table (every study run covers it)
 
 
 def fmt(v):
@@ -30,6 +33,44 @@ def fmt(v):
     if isinstance(v, tuple):
         return "(" + ", ".join(fmt(x) for x in v) + ")"
     return str(v)
+
+
+def study_section(a, m):
+    """Numerical-study runs (ROOT/TIER/studies/NAME: a manifest case with --set overrides, run by
+    run_case.py --out), with what they change and their window metrics; [] if there are none."""
+    folder = os.path.join(rc.tier_dir(a.root, a.tier), "studies")
+    studies = {}
+    for name in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
+        meta = rc.read_json(os.path.join(folder, name, "repro_case.json"))
+        if meta is not None:  # finished
+            studies.setdefault(meta["case"], []).append((name, os.path.join(folder, name), meta))
+    if not studies:
+        return []
+    rows = []
+    for case, runs in sorted(studies.items()):
+        base, _, _ = rc.run_settings(m, a.tier, case)
+        tier_run = rc.run_dir(a.root, a.tier, case)
+        tier_meta = rc.read_json(os.path.join(tier_run, "repro_case.json"))
+        if tier_meta is not None:  # the reference: the tier's own run of the case
+            runs = [("*tier run*", tier_run, tier_meta)] + runs
+        for name, run, meta in runs:
+            changed = ", ".join("%s = %s" % (k, fmt(v)) for k, v in sorted(meta["set"].items()) if base.get(k) != v)
+            try:
+                phi, std, period, _ = window_metrics(os.path.join(run, "angles.csv"), *STUDY_WINDOW)
+                metrics = "%.4f | %.4f | %.2f" % (phi, std, period)
+            except ValueError as e:
+                metrics = "— | — | — (%s)" % str(e).replace("|", "/")
+            summary = rc.read_json(os.path.join(run, "summary.json")) or {}
+            rows.append("| %s | %s | %s | %s | %s | %s |" % (name, case, changed or "none", metrics,
+                                                              summary.get("motion", "not analysed"), fmt(meta.get("wall_time_s"))))
+    return ["## Numerical sensitivity studies", "",
+            "Runs of a tier case with numerical settings changed (`%s`), to see how far the discretisation "
+            "moves the results. Window metrics by `reproduction/report/window_metrics.py` over γ̇t %g–%g: "
+            "Φ_LA/π mean (paper frame) and its standard deviation, and γ̇T_Mem from the mean rate of φ_Mem. "
+            "The first row of each case is the tier's own run of it (its whole run is in the figure tables above)."
+            % (os.path.relpath(folder, a.root), STUDY_WINDOW[0], STUDY_WINDOW[1]), "",
+            "| study run | case | changed from the tier | Φ_LA/π | std/π | γ̇T_Mem | motion (rbc-analyze) | wall time s |",
+            "|---|---|---|---|---|---|---|---|"] + rows + [""]
 
 
 def main():
@@ -129,6 +170,7 @@ def main():
     L.append("Total: %d verdicts passed, %d failed." % tuple(totals))
     L.append("")
     L.extend(body)
+    L.extend(study_section(a, m))
     inc = rc.read_json(os.path.join(rc.DATA_REF, "inconsistencies.json")) or {"entries": []}
     L.append("## Inconsistencies in the paper found by the suite")
     L.append("")
