@@ -125,9 +125,8 @@ def write_json_atomically(path, data):
     os.replace(tmp, path)
 
 
-# The sources a run's result depends on (the report and tests do not change a run).
-RUN_SOURCES = ["solver", "shape_prep", "reproduction", "CMakeLists.txt",
-               ":!reproduction/report", ":!*/tests/*", ":!*__pycache__*"]
+# The sources a run's result depends on, as git pathspecs (the report does not change a run).
+RUN_SOURCES = ["solver", "shape_prep", "reproduction", "CMakeLists.txt", ":!reproduction/report"]
 
 
 def source_fingerprint():
@@ -136,7 +135,8 @@ def source_fingerprint():
     interrupted under one fingerprint may be resumed under it (run_case.py) and no other."""
     try:
         files = subprocess.check_output(["git", "-C", SOURCE_ROOT, "ls-files", "-z", "--cached", "--others",
-                                         "--exclude-standard", "--"] + RUN_SOURCES,
+                                         "--exclude-standard", "--"] + RUN_SOURCES
+                                        + [":!*/tests/*", ":!*__pycache__*"],  # tests do not change a run either
                                         stderr=subprocess.DEVNULL).split(b"\0")
     except (OSError, subprocess.CalledProcessError):
         return None
@@ -157,8 +157,7 @@ def source_commit():
     try:
         head = subprocess.check_output(["git", "-C", SOURCE_ROOT, "rev-parse", "--short", "HEAD"], text=True,
                                        stderr=subprocess.DEVNULL).strip()
-        status = subprocess.check_output(["git", "-C", SOURCE_ROOT, "status", "--porcelain", "--", "solver",
-                                          "shape_prep", "reproduction", "CMakeLists.txt", ":!reproduction/report"],
+        status = subprocess.check_output(["git", "-C", SOURCE_ROOT, "status", "--porcelain", "--"] + RUN_SOURCES,
                                          text=True, stderr=subprocess.DEVNULL)
         return head + ("+dirty" if status.strip() else "")
     except (OSError, subprocess.CalledProcessError):
