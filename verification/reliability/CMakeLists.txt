@@ -168,8 +168,7 @@ target_link_libraries(test_interrupted_runs PRIVATE VTK::CommonCore VTK::CommonD
 target_compile_definitions(test_interrupted_runs PRIVATE RBC_RUN="$<TARGET_FILE:rbc-run>" RBC_SHAPE="${rel_shape}"
   RBC_RELIABILITY_DIR="${rel_root}/interrupted")
 add_dependencies(test_interrupted_runs rbc-run)
-add_test(NAME reliability_reference_run COMMAND test_interrupted_runs --gtest_filter=ReferenceRun.*)
-set_tests_properties(reliability_reference_run PROPERTIES FIXTURES_SETUP reliability_reference LABELS unit TIMEOUT 300)
-gtest_discover_tests(test_interrupted_runs TEST_PREFIX reliability. TEST_FILTER "-ReferenceRun.*" DISCOVERY_MODE PRE_TEST
-  PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED reliability_reference
+# Each test makes its own uninterrupted run to compare with, so they run in any order or at once.
+gtest_discover_tests(test_interrupted_runs TEST_PREFIX reliability. DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 300
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,12 +1,14 @@
 // Interrupted runs of the real rbc-run executable (issue 8), on a tiny case (10 x 8 um channel,
 // 48-particle cell, 30 steps of fixed dt):
-//  - SIGTERM / SIGINT: a checkpoint is written, the exit is clean (status 0), membrane.pvd,
-//    fluid.pvd (every file they name, opened with VTK's XML readers) and angles.csv are readable,
-//    and --restart continues to exactly the uninterrupted run's angles.csv;
+//  - SIGTERM / SIGINT: a checkpoint is written, the exit is orderly with the shell's status for
+//    the signal (128 + N), membrane.pvd, fluid.pvd (every file they name, opened with VTK's XML
+//    readers) and angles.csv are readable, and --restart continues to exactly what an
+//    uninterrupted run to the same end writes;
 //  - kill -9 at several points (also during restarted runs): after each kill the .pvd and .csv
 //    are readable up to the last output, and the final restart reproduces the uninterrupted run
 //    byte for byte (angles.csv) and value for value (the last membrane snapshot).
-// The uninterrupted run is the ReferenceRun test, a CTest fixture of the others.
+// Each compares with an uninterrupted run of its own to the same end; ReferenceRun checks that
+// such a run writes every step and readable series.
 #include <gtest/gtest.h>
 
 #include <vtkCallbackCommand.h>
@@ -46,7 +48,7 @@ const fs::path reference_dir = root / "reference";
 
 /// The tiny case: 25 x 20 lattice, dt fixed by dt_max_s (Courant step 4e-5 s is larger), so
 /// 30 steps of gamma_t 0.025 reach end_gamma_t = 0.75; checkpoints every 4 steps.
-std::vector<std::string> case_args(const fs::path& out) {
+std::vector<std::string> case_args(const fs::path& out, const std::string& end_gamma_t = "0.75") {
   return {RBC_RUN,
           "--shape", RBC_SHAPE,
           "--set", "channel_length_m=1e-5",
@@ -55,13 +57,13 @@ std::vector<std::string> case_args(const fs::path& out) {
           "--set", "refactor_every_steps=2",
           "--set", "checkpoint_every_gamma_t=0.1",
           "--set", "output_every_gamma_t=0.1",
-          "--set", "end_gamma_t=0.75",
+          "--set", "end_gamma_t=" + end_gamma_t,
           "--set", "progress_every_s=1000",
           "--out", out.string()};
 }
 
-std::vector<std::string> restart_args(const fs::path& dir) {
-  auto a = case_args(dir);
+std::vector<std::string> restart_args(const fs::path& dir, const std::string& end_gamma_t = "0.75") {
+  auto a = case_args(dir, end_gamma_t);
   a.push_back("--restart");
   a.push_back(dir.string());
   return a;
@@ -266,14 +268,27 @@ std::vector<double> last_membrane(const fs::path& dir) {
   return v;
 }
 
-void expect_same_as_reference(const fs::path& dir) {
-  const std::string ref = read_text(reference_dir / "angles.csv");
+void expect_same_as(const fs::path& dir, const fs::path& ref_dir) {
+  const std::string ref = read_text(ref_dir / "angles.csv");
   const std::string got = read_text(dir / "angles.csv");
-  ASSERT_FALSE(ref.empty()) << "no reference run (fixture reliability_reference)";
+  ASSERT_FALSE(ref.empty()) << "no uninterrupted run in " << ref_dir;
   EXPECT_EQ(got, ref) << dir << "/angles.csv differs from the uninterrupted run";
-  EXPECT_EQ(read_text(dir / "membrane.pvd"), read_text(reference_dir / "membrane.pvd"));
-  EXPECT_EQ(read_text(dir / "fluid.pvd"), read_text(reference_dir / "fluid.pvd"));
-  EXPECT_EQ(last_membrane(dir), last_membrane(reference_dir)) << "last membrane snapshot differs";
+  EXPECT_EQ(read_text(dir / "membrane.pvd"), read_text(ref_dir / "membrane.pvd"));
+  EXPECT_EQ(read_text(dir / "fluid.pvd"), read_text(ref_dir / "fluid.pvd"));
+  EXPECT_EQ(last_membrane(dir), last_membrane(ref_dir)) << "last membrane snapshot differs";
+}
+
+/// gamma_t of the last row of angles.csv.
+double last_gamma_t(const fs::path& dir) {
+  std::istringstream in(read_text(dir / "angles.csv"));
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  std::istringstream row(last);
+  std::string t_s, gamma_t;
+  std::getline(row, t_s, ',');
+  std::getline(row, gamma_t, ',');
+  return std::strtod(gamma_t.c_str(), nullptr);
 }
 
 fs::path fresh_dir(const std::string& name) {
@@ -309,7 +324,10 @@ TEST_P(StopSignal, WritesCheckpointExitsWithTheSignalsStatusAndRestartsExactly) 
   const fs::path dir = fresh_dir(std::string("signal_") + std::to_string(sig));
   const fs::path log = dir.parent_path() / (dir.filename().string() + ".log");
   fs::remove(log);
-  const pid_t pid = spawn(case_args(dir), log);
+  // The run is set far longer than the test lets it go (1000 steps, ~20 s), so the signal always
+  // reaches a running process however late a loaded machine lets this poll see row 10 (a 30-step
+  // run once finished in the ~0.4 s between, and exited 0). Its end does not enter the case hash.
+  const pid_t pid = spawn(case_args(dir, "25"), log);
   ASSERT_TRUE(signal_when(pid, sig, [&] { return data_rows(dir / "angles.csv") >= 10; }));
   const int status = wait_for(pid, 120);
   ASSERT_TRUE(WIFEXITED(status)) << describe(status) << "\n" << read_text(log);
@@ -323,15 +341,23 @@ TEST_P(StopSignal, WritesCheckpointExitsWithTheSignalsStatusAndRestartsExactly) 
   EXPECT_NE(run_log.find("signal " + std::to_string(sig) + ": checkpoint written"), std::string::npos) << run_log;
   EXPECT_EQ(run_log.find("done:"), std::string::npos) << "the run was meant to be interrupted";
   const std::size_t rows = check_angles(dir);
-  EXPECT_LT(rows, 31u);
+  EXPECT_GE(rows, 11u);
+  EXPECT_LT(rows, 1001u);
   check_readable(dir);
   EXPECT_EQ(leftover_temporaries(dir), 0u);
 
-  // Continue in place to the end: the same as never having stopped.
-  const int again = wait_for(spawn(restart_args(dir), log), 300);
+  // Continue in place to ten steps past the stop: the same as an uninterrupted run to that end.
+  std::ostringstream end;
+  end.precision(3);
+  end << std::fixed << last_gamma_t(dir) + 10 * 0.025;
+  const int again = wait_for(spawn(restart_args(dir, end.str()), log), 300);
   ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0) << describe(again) << "\n" << read_text(log);
   check_readable(dir);
-  expect_same_as_reference(dir);
+  EXPECT_EQ(check_angles(dir), rows + 10);
+  const fs::path uninterrupted = fresh_dir(std::string("signal_") + std::to_string(sig) + "_uninterrupted");
+  const int ref = wait_for(spawn(case_args(uninterrupted, end.str()), log), 300);
+  ASSERT_TRUE(WIFEXITED(ref) && WEXITSTATUS(ref) == 0) << describe(ref) << "\n" << read_text(log);
+  expect_same_as(dir, uninterrupted);
 }
 
 INSTANTIATE_TEST_SUITE_P(TermAndInt, StopSignal, ::testing::Values(SIGTERM, SIGINT),
@@ -342,12 +368,15 @@ TEST(KillNine, OutputsReadableAfterEachKillAndRestartReproducesTheRun) {
   const fs::path log = root / "kill9.log";
   fs::remove(log);
   // Kill the first run after its first checkpoint, then kill two restarted runs a few steps in.
+  // The runs are set far longer than that (1000 steps), so each kill reaches a running process
+  // however late a loaded machine lets this poll see its row.
+  const std::string long_end = "25";
   const std::size_t kill_after_rows[] = {7, 14, 21};
   int kills = 0;
   for (std::size_t k = 0; k < std::size(kill_after_rows); ++k) {
     const bool first = k == 0;
     const std::size_t rows_at_start = data_rows(dir / "angles.csv");
-    const pid_t pid = spawn(first ? case_args(dir) : restart_args(dir), log);
+    const pid_t pid = spawn(first ? case_args(dir, long_end) : restart_args(dir, long_end), log);
     ASSERT_TRUE(signal_when(pid, SIGKILL, [&] {
       const std::size_t r = data_rows(dir / "angles.csv");
       // a restart first truncates angles.csv to its checkpoint, then grows it again
@@ -360,10 +389,17 @@ TEST(KillNine, OutputsReadableAfterEachKillAndRestartReproducesTheRun) {
     check_readable(dir, Ending::killed);
   }
   std::cout << "temporary files left by the kills: " << leftover_temporaries(dir) << "\n";
-  const int status = wait_for(spawn(restart_args(dir), log), 300);
+  // Finish ten steps past the last row written, and compare with an uninterrupted run to there.
+  std::ostringstream end;
+  end.precision(3);
+  end << std::fixed << last_gamma_t(dir) + 10 * 0.025;
+  const int status = wait_for(spawn(restart_args(dir, end.str()), log), 300);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status) << "\n" << read_text(log);
   check_readable(dir);
-  expect_same_as_reference(dir);
+  const fs::path uninterrupted = fresh_dir("kill9_uninterrupted");
+  const int ref = wait_for(spawn(case_args(uninterrupted, end.str()), log), 300);
+  ASSERT_TRUE(WIFEXITED(ref) && WEXITSTATUS(ref) == 0) << describe(ref) << "\n" << read_text(log);
+  expect_same_as(dir, uninterrupted);
 }
 
 // ---- Numerical health: injected faults stop the run with a diagnostic (exit 3) and readable output ----
