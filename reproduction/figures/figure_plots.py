@@ -58,6 +58,8 @@ def _sweep(f, rows, verdicts, group_key):
         groups.setdefault(row.get(group_key) if group_key else "ours", []).append(row)
     for g, rs in sorted(groups.items(), key=lambda kv: str(kv[0])):
         rs = sorted(rs, key=lambda r: r["Ca_B"])
+        if isinstance(g, float):
+            g = "%.3g" % g  # (67/50)^2 = 1.7956 reads 1.8, not 1.7956000000000003
         x = [r["Ca_B"] for r in rs]
         for key, mk in (("gammaT_Mem", "o-"), ("gammaT_LA", "s--")):
             axes[0].plot(x, [r[key] if r[key] is not None else float("nan") for r in rs], mk, ms=4, label="%s %s=%s" % (key, group_key or "", g))
