@@ -279,7 +279,7 @@ void expect_same_as(const fs::path& dir, const fs::path& ref_dir) {
 }
 
 /// gamma_t of the last row of angles.csv.
-double last_gamma_t(const fs::path& dir) {
+double last_gamma_t_of(const fs::path& dir) {
   std::istringstream in(read_text(dir / "angles.csv"));
   std::string line, last;
   while (std::getline(in, line))
@@ -296,6 +296,22 @@ fs::path fresh_dir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
+}
+
+/// end_gamma_t ten steps (of gamma_t 0.025) past the last row of dir's angles.csv.
+std::string ten_steps_past(const fs::path& dir) {
+  std::ostringstream end;
+  end.precision(3);
+  end << std::fixed << last_gamma_t_of(dir) + 10 * 0.025;
+  return end.str();
+}
+
+/// Runs the case uninterrupted to `end_gamma_t` into a folder of its own and compares with dir.
+void expect_same_as_uninterrupted_run(const fs::path& dir, const std::string& end_gamma_t, const fs::path& log) {
+  const fs::path uninterrupted = fresh_dir(dir.filename().string() + "_uninterrupted");
+  const int status = wait_for(spawn(case_args(uninterrupted, end_gamma_t), log), 300);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status) << "\n" << read_text(log);
+  expect_same_as(dir, uninterrupted);
 }
 
 std::size_t leftover_temporaries(const fs::path& dir) {
@@ -347,17 +363,12 @@ TEST_P(StopSignal, WritesCheckpointExitsWithTheSignalsStatusAndRestartsExactly) 
   EXPECT_EQ(leftover_temporaries(dir), 0u);
 
   // Continue in place to ten steps past the stop: the same as an uninterrupted run to that end.
-  std::ostringstream end;
-  end.precision(3);
-  end << std::fixed << last_gamma_t(dir) + 10 * 0.025;
-  const int again = wait_for(spawn(restart_args(dir, end.str()), log), 300);
+  const std::string end = ten_steps_past(dir);
+  const int again = wait_for(spawn(restart_args(dir, end), log), 300);
   ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0) << describe(again) << "\n" << read_text(log);
   check_readable(dir);
   EXPECT_EQ(check_angles(dir), rows + 10);
-  const fs::path uninterrupted = fresh_dir(std::string("signal_") + std::to_string(sig) + "_uninterrupted");
-  const int ref = wait_for(spawn(case_args(uninterrupted, end.str()), log), 300);
-  ASSERT_TRUE(WIFEXITED(ref) && WEXITSTATUS(ref) == 0) << describe(ref) << "\n" << read_text(log);
-  expect_same_as(dir, uninterrupted);
+  expect_same_as_uninterrupted_run(dir, end, log);
 }
 
 INSTANTIATE_TEST_SUITE_P(TermAndInt, StopSignal, ::testing::Values(SIGTERM, SIGINT),
@@ -390,16 +401,11 @@ TEST(KillNine, OutputsReadableAfterEachKillAndRestartReproducesTheRun) {
   }
   std::cout << "temporary files left by the kills: " << leftover_temporaries(dir) << "\n";
   // Finish ten steps past the last row written, and compare with an uninterrupted run to there.
-  std::ostringstream end;
-  end.precision(3);
-  end << std::fixed << last_gamma_t(dir) + 10 * 0.025;
-  const int status = wait_for(spawn(restart_args(dir, end.str()), log), 300);
+  const std::string end = ten_steps_past(dir);
+  const int status = wait_for(spawn(restart_args(dir, end), log), 300);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status) << "\n" << read_text(log);
   check_readable(dir);
-  const fs::path uninterrupted = fresh_dir("kill9_uninterrupted");
-  const int ref = wait_for(spawn(case_args(uninterrupted, end.str()), log), 300);
-  ASSERT_TRUE(WIFEXITED(ref) && WEXITSTATUS(ref) == 0) << describe(ref) << "\n" << read_text(log);
-  expect_same_as(dir, uninterrupted);
+  expect_same_as_uninterrupted_run(dir, end, log);
 }
 
 // ---- Numerical health: injected faults stop the run with a diagnostic (exit 3) and readable output ----
