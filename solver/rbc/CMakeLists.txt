@@ -5,6 +5,7 @@ add_library(rbc_coupled
   cell_measurement.cpp
   cell_placement.cpp
   implicit_springs.cpp
+  block_preconditioner.cpp
   coupled_step.cpp
   run_output.cpp
   checkpoint.cpp
@@ -21,6 +22,8 @@ target_link_libraries(rbc-run PRIVATE rbc_coupled CLI11::CLI11 rbc_build_flags)
 rbc_add_gtest(test_rbc_case LABEL unit SOURCES tests/test_case_parameters.cpp LIBRARIES rbc_coupled
   tomlplusplus::tomlplusplus TIMEOUT 60)
 rbc_add_gtest(test_rbc_cell_setup LABEL unit SOURCES tests/test_cell_setup.cpp LIBRARIES rbc_coupled TIMEOUT 60)
+rbc_add_gtest(test_rbc_block_preconditioner LABEL unit SOURCES tests/test_block_preconditioner.cpp
+  LIBRARIES rbc_coupled TIMEOUT 120)
 
 # ---- rbc-run with bad input: non-zero exit, a message naming the problem, nothing written. ----
 set(RBC_TEST_SHAPE ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/ellipse_shape.csv)

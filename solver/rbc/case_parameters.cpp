@@ -94,8 +94,18 @@ std::vector<KeyInfo> make_table() {
                    "step when the walls are at rest)"));
   // Coupled solve
   t.push_back(integer("refactor_every_steps", "1", &P::refactor_every_steps, 1, 1000,
-                      "steps between sparse LDL^T factorisations of the coupled system; in between GMRES "
-                      "uses the last factor as preconditioner (and refactors if it does not converge)"));
+                      "steps between factorisations of the coupled solve's preconditioner (see "
+                      "coupled_preconditioner); in between GMRES uses the last factors (and refactors if it "
+                      "does not converge)"));
+  t.push_back(KeyInfo{"coupled_preconditioner", "-", KeyKind::text, &P::coupled_preconditioner, 0, 0, false,
+                      {"ldlt", "block_triangular"}, {}, true,
+                      "GMRES preconditioner of the coupled solve: \"block_triangular\" (kept LL^T factors of the "
+                      "velocity block and of a lumped Schur complement, block_preconditioner.hpp; falls back to "
+                      "\"ldlt\" if it does not converge) or \"ldlt\" (a kept sparse LDL^T factor of the whole "
+                      "system, 2.5x slower per step: solver/rbc/BENCHMARKS.md)"});
+  t.push_back(real("schur_beta", "1", &P::schur_beta, 0.0, 1e3, true,
+                   "scale beta of the lumped Schur approximation C + beta diag(B diag(A)^-1 B^T) of "
+                   "coupled_preconditioner = \"block_triangular\""));
   t.push_back(KeyInfo{"area_constraint", "-", KeyKind::boolean, &P::area_constraint, 0, 0, false, {}, {}, true,
                       "add the enclosed-area row to the velocity-pressure solve (its multiplier is the "
                       "transmural pressure)"});

@@ -3,6 +3,7 @@
 #include "solver/common/error.hpp"
 #include "solver/membrane/polygon.hpp"
 #include "solver/membrane/spring_energy.hpp"
+#include "solver/rbc/block_preconditioner.hpp"
 #include "solver/rbc/cell_measurement.hpp"
 #include "solver/rbc/implicit_springs.hpp"
 
@@ -233,60 +234,86 @@ public:
   template <typename M> EarlierFactor& analyzePattern(const M&) { return *this; }
   template <typename M> EarlierFactor& factorize(const M&) { return *this; }
   template <typename M> EarlierFactor& compute(const M&) { return *this; }
-  template <typename Rhs> Eigen::VectorXd solve(const Rhs& b) const { return factor->solve(Eigen::VectorXd(b)); }
+  template <typename Rhs> Eigen::VectorXd solve(const Rhs& b) const { return kept->solve(Eigen::VectorXd(b)); }
   [[nodiscard]] Eigen::ComputationInfo info() const { return Eigen::Success; }
-  const CoupledStep::Factor* factor = nullptr;
+  const CoupledStep::Factor* kept = nullptr;
 };
+
+/// GMRES on the flipped system with a kept preconditioner; true if it converged and the true
+/// residual passes. Eigen's GMRES is left-preconditioned: it converges on the preconditioned
+/// residual, and with a stale preconditioner the true one can stay far larger (1.2e-6 near rest,
+/// theta0 = 0, k_B = 2e-9 N), hence the second check.
+template <typename Preconditioner, typename Kept>
+bool gmres_converged(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, const Kept* kept,
+                     int max_iterations, Eigen::VectorXd& x, StepDiagnostics& d) {
+  Eigen::GMRES<Eigen::SparseMatrix<double>, Preconditioner> gmres;
+  gmres.preconditioner().kept = kept;
+  gmres.setTolerance(1e-11);
+  gmres.setMaxIterations(max_iterations);
+  gmres.set_restart(max_iterations);
+  gmres.compute(sym);
+  x = gmres.solve(b);
+  d.iterations += static_cast<int>(gmres.iterations());
+  return gmres.info() == Eigen::Success && x.allFinite() && (sym * x - b).norm() < max_relative_residual * b.norm();
+}
 } // namespace
 
 void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
                         StepDiagnostics& d, long step) {
   // The constraint rows are negated, so the system is symmetric and quasi-definite (A SPD, the
   // negated stabiliser + compressibility block negative definite, the area row with a tiny
-  // negative diagonal): such a matrix has an LDL^T factorisation for every symmetric ordering
-  // (Vanderbei, SIAM J. Optim. 5:100, 1995), so a sparse LDL^T without pivoting is used.
-  // The factorisation is the expensive part and the particles move little per step, so it is
-  // redone every `refactor_every_steps` steps (and whenever GMRES preconditioned with it does
-  // not converge); in between GMRES solves the current system with it as preconditioner.
-  // Refactoring on fixed step numbers keeps a restart bitwise identical.
+  // negative diagonal). Both routes keep their factors for `refactor_every_steps` steps, because
+  // factorising is the expensive part and the particles move little per step; refactoring on
+  // fixed step numbers keeps a restart bitwise identical.
   const auto t0 = std::chrono::steady_clock::now();
   Eigen::VectorXd flip = Eigen::VectorXd::Ones(unknowns_);
   flip.tail(unknowns_ - velocity_rows_).setConstant(-1.0);
   const Eigen::SparseMatrix<double> sym = flip.asDiagonal() * m;
   const Eigen::VectorXd b = flip.cwiseProduct(rhs);
-  bool solved = false;
-  if (factor_ && factor_->rows() == unknowns_ && step % p_.refactor_every_steps != 0) {
-    Eigen::GMRES<Eigen::SparseMatrix<double>, EarlierFactor> gmres;
-    gmres.preconditioner().factor = factor_.get();
-    gmres.setTolerance(1e-11);
-    gmres.setMaxIterations(40);
-    gmres.set_restart(40);
-    gmres.compute(sym);
-    x = gmres.solve(b);
-    d.iterations = static_cast<int>(gmres.iterations());
-    // Eigen's GMRES is left-preconditioned: it converges on the preconditioned residual, and
-    // with a stale factor the true one can stay far larger (1.2e-6 near rest, theta0 = 0,
-    // k_B = 2e-9 N). Such a solve is redone with a fresh factor.
-    solved = gmres.info() == Eigen::Success && x.allFinite() &&
-             (sym * x - b).norm() < max_relative_residual * b.norm();
-  }
-  if (!solved) {
-    factor_ = std::make_unique<Factor>();
-    // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
-    // each phase, so a failed ordering is an error message, not a null dereference.
-    factor_->analyzePattern(sym);
-    ensure_numerics(factor_->cholmod().status == CHOLMOD_OK, "coupled solve: CHOLMOD analysis failed (status ",
-                    factor_->cholmod().status, ") at ", unknowns_, " unknowns");
-    factor_->factorize(sym);
-    ensure_numerics(factor_->cholmod().status == CHOLMOD_OK && factor_->info() == Eigen::Success,
-                    "coupled solve: sparse LDL^T factorisation failed (CHOLMOD status ", factor_->cholmod().status,
-                    ") at ", unknowns_, " unknowns");
-    x = factor_->solve(b);
-    ++d.factorisations;
-  }
+  const bool refactor_step = step % p_.refactor_every_steps == 0;
+  // The block route falls back to the LDL^T one if even a fresh block factor does not converge.
+  const bool solved = p_.coupled_preconditioner == "block_triangular" && solve_block_triangular(sym, b, x, d, refactor_step);
+  if (!solved) solve_ldlt(sym, b, x, d, refactor_step);
   d.residual = (sym * x - b).norm() / std::max(b.norm(), 1e-300);
   ensure_numerics(x.allFinite() && d.residual < max_relative_residual, "coupled solve: relative residual ", d.residual);
   d.solve_ms = ms_since(t0);
+}
+
+bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b,
+                                         Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step) {
+  // GMRES with the block-triangular preconditioner of block_preconditioner.hpp: ~22 iterations
+  // with a fresh factor, rising by ~2.7 per step of its age (canonical case, beta = 3); a
+  // refactorisation (velocity block + Schur approximation) costs ~60 ms, a tenth of the LDL^T's.
+  constexpr int max_iterations = 150;
+  if (block_ && block_->rows() == unknowns_ && !refactor_step &&
+      gmres_converged<KeptBlockPreconditioner>(sym, b, block_.get(), max_iterations, x, d))
+    return true;
+  if (!block_) block_ = std::make_unique<BlockTriangularPreconditioner>();
+  block_->compute(sym, velocity_rows_, p_.schur_beta);
+  ++d.factorisations;
+  return gmres_converged<KeptBlockPreconditioner>(sym, b, block_.get(), max_iterations, x, d);
+}
+
+void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                             StepDiagnostics& d, bool refactor_step) {
+  // Sparse LDL^T without pivoting: a quasi-definite matrix has one for every symmetric ordering
+  // (Vanderbei, SIAM J. Optim. 5:100, 1995). Between refactorisations GMRES solves the current
+  // system with the kept factor as preconditioner (~18 iterations), and refactors if it fails.
+  if (factor_ && factor_->rows() == unknowns_ && !refactor_step &&
+      gmres_converged<EarlierFactor>(sym, b, factor_.get(), 40, x, d))
+    return;
+  factor_ = std::make_unique<Factor>();
+  // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
+  // each phase, so a failed ordering is an error message, not a null dereference.
+  factor_->analyzePattern(sym);
+  ensure_numerics(factor_->cholmod().status == CHOLMOD_OK, "coupled solve: CHOLMOD analysis failed (status ",
+                  factor_->cholmod().status, ") at ", unknowns_, " unknowns");
+  factor_->factorize(sym);
+  ensure_numerics(factor_->cholmod().status == CHOLMOD_OK && factor_->info() == Eigen::Success,
+                  "coupled solve: sparse LDL^T factorisation failed (CHOLMOD status ", factor_->cholmod().status,
+                  ") at ", unknowns_, " unknowns");
+  x = factor_->solve(b);
+  ++d.factorisations;
 }
 
 int CoupledStep::apply_collisions(CoupledState& s) const {

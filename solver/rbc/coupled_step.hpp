@@ -27,6 +27,8 @@
 
 namespace rbc::coupled {
 
+class BlockTriangularPreconditioner;
+
 /// What one step measured (written to angles.csv and the log).
 struct StepDiagnostics {
   double dt_s = 0;
@@ -37,8 +39,8 @@ struct StepDiagnostics {
   double inner_density_mean_deviation = 0; ///< mean (n - n0)/n0 of inner fluid, at the step start
   double inner_density_max_deviation = 0;  ///< max |n - n0|/n0 of inner fluid
   int collisions = 0;
-  int factorisations = 0;   ///< LDL^T factorisations this step (0: GMRES with an earlier one)
-  int iterations = 0;       ///< GMRES iterations
+  int factorisations = 0;   ///< preconditioner factorisations this step (0: GMRES with kept factors)
+  int iterations = 0;       ///< GMRES iterations (summed over a retry)
   int pairs_closer_than_0_6_d0 = 0;
   double min_pair_distance_m = 0;
   double max_speed_m_s = 0;
@@ -96,6 +98,12 @@ private:
                 Eigen::VectorXd& rhs, double dt) const;
   void solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
              StepDiagnostics& d, long step);
+  /// The coupled_preconditioner = "block_triangular" route; false if even a fresh factor failed.
+  bool solve_block_triangular(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                              StepDiagnostics& d, bool refactor_step);
+  /// The LDL^T route (and the fallback of the block one).
+  void solve_ldlt(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                  StepDiagnostics& d, bool refactor_step);
   int apply_collisions(CoupledState& s) const;
   /// Returns the largest shift applied [m].
   double shift_fluid_particles(CoupledState& s, bool sees_membrane) const;
@@ -113,6 +121,7 @@ private:
   int area_index_ = -1;
   int velocity_rows_ = 0;
   std::unique_ptr<Factor> factor_;
+  std::unique_ptr<BlockTriangularPreconditioner> block_; ///< coupled_preconditioner = "block_triangular"
   int unknowns_ = 0;
   int first_membrane_ = 0;
 };

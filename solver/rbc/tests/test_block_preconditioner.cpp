@@ -1,0 +1,95 @@
+// The block-triangular preconditioner of the coupled solve (block_preconditioner.hpp): its
+// application inverts P = [A B^T; 0 -S^] exactly, GMRES with it reaches the direct solution of a
+// real coupled system, and bad input is an error, not a crash.
+#include "solver/common/error.hpp"
+#include "solver/membrane/polygon.hpp"
+#include "solver/rbc/block_preconditioner.hpp"
+#include "solver/rbc/cell_placement.hpp"
+#include "solver/rbc/coupled_step.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseLU>
+#include <gtest/gtest.h>
+#include <unsupported/Eigen/IterativeSolvers>
+
+#include <cmath>
+#include <numbers>
+
+using namespace rbc::coupled;
+using Sparse = Eigen::SparseMatrix<double>;
+
+namespace {
+/// The flipped coupled matrix of a 3.8 x 1.3 um ellipse in the canonical case after packing,
+/// and its number of velocity rows.
+std::pair<Sparse, int> coupled_system() {
+  CaseParameters p;
+  const Channel c = make_channel(p);
+  Eigen::Matrix2Xd r(2, 48);
+  for (int k = 0; k < 48; ++k) {
+    const double t = 2 * std::numbers::pi * k / 48;
+    r.col(k) = Eigen::Vector2d(3.8e-6 * std::cos(t), 1.3e-6 * std::sin(t));
+  }
+  const rbc::membrane::ShapeFile shape{r, rbc::membrane::turning_angles(r)};
+  PlacementReport rep;
+  CoupledState s = place_cell(p, c, shape, rep);
+  CoupledStep step(p, c, make_membrane_model(p, shape));
+  step.pack(s, 50);
+  Sparse m = step.symmetric_system(s, step.time_step(s));
+  int velocity_rows = 0;
+  for (int i = 0; i < s.particles.size(); ++i) {
+    const auto t = s.particles.type[static_cast<std::size_t>(i)];
+    if (rbc::mps::is_mobile(t)) velocity_rows += 2;
+  }
+  return {m, velocity_rows};
+}
+} // namespace
+
+TEST(BlockTriangularPreconditioner, ApplyInvertsTheBlockTriangle) {
+  const auto [m, nv] = coupled_system();
+  const Eigen::Index np = m.rows() - nv;
+  constexpr double beta = 3.0;
+  BlockTriangularPreconditioner pre;
+  pre.compute(m, nv, beta);
+  // P built here from its definition, independently of the class.
+  const Sparse a = m.topLeftCorner(nv, nv), bt = m.topRightCorner(nv, np);
+  Sparse s_hat = -Sparse(m.bottomRightCorner(np, np));
+  const Eigen::VectorXd lumped = Sparse(bt.transpose() * a.diagonal().cwiseInverse().asDiagonal() * bt).diagonal();
+  for (Eigen::Index k = 0; k < np; ++k) s_hat.coeffRef(k, k) += beta * lumped(k);
+  const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(m.rows(), -1.0, 2.0).array().sin();
+  Eigen::VectorXd pv(m.rows());
+  pv.head(nv) = a * v.head(nv) + bt * v.tail(np);
+  pv.tail(np) = -(s_hat * v.tail(np));
+  EXPECT_LT((pre.apply(pv) - v).norm(), 1e-9 * v.norm());
+}
+
+TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
+  const auto [m, nv] = coupled_system();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.rows(), 0.0, 5.0).array().cos();
+  Eigen::SparseLU<Sparse> lu(m);
+  ASSERT_EQ(lu.info(), Eigen::Success);
+  const Eigen::VectorXd direct = lu.solve(b);
+  BlockTriangularPreconditioner pre;
+  pre.compute(m, nv, 3.0);
+  Eigen::GMRES<Sparse, KeptBlockPreconditioner> gmres;
+  gmres.preconditioner().kept = &pre;
+  gmres.setTolerance(1e-11);
+  gmres.setMaxIterations(150);
+  gmres.set_restart(150);
+  gmres.compute(m);
+  const Eigen::VectorXd x = gmres.solve(b);
+  ASSERT_EQ(gmres.info(), Eigen::Success);
+  std::printf("block-triangular GMRES: %ld iterations, |x - x_direct|/|x_direct| = %.2e\n",
+              static_cast<long>(gmres.iterations()), (x - direct).norm() / direct.norm());
+  EXPECT_LT(gmres.iterations(), 40); // 22 with a fresh factor on the biconcave cell (BENCHMARKS.md)
+  EXPECT_LT((x - direct).norm(), 1e-8 * direct.norm());
+}
+
+TEST(BlockTriangularPreconditioner, RefusesAVelocityBlockThatDoesNotFit) {
+  const auto [m, nv] = coupled_system();
+  BlockTriangularPreconditioner pre;
+  EXPECT_THROW(pre.compute(m, 0, 3.0), rbc::NumericalError);
+  EXPECT_THROW(pre.compute(m, static_cast<int>(m.rows()), 3.0), rbc::NumericalError);
+  // A velocity block that is not positive definite (its sign flipped) is reported, not used.
+  Sparse flipped = -m;
+  EXPECT_THROW(pre.compute(flipped, nv, 3.0), rbc::NumericalError);
+}
