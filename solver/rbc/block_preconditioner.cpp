@@ -53,7 +53,7 @@ void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, 
   velocity_rows_ = velocity_rows;
 }
 
-Eigen::VectorXd BlockTriangularPreconditioner::apply(const Eigen::VectorXd& r) const {
+Eigen::VectorXd BlockTriangularPreconditioner::solve(const Eigen::VectorXd& r) const {
   // P [x; y] = [f; g]:  -S^ y = g,  A x = f - B^T y.
   const Eigen::Index nv = velocity_rows_, np = rows_ - velocity_rows_;
   Eigen::VectorXd out(rows_);

@@ -30,7 +30,7 @@ public:
   void compute(const Eigen::SparseMatrix<double>& m, int velocity_rows, double schur_beta);
 
   /// P^-1 r.
-  [[nodiscard]] Eigen::VectorXd apply(const Eigen::VectorXd& r) const;
+  [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& r) const;
 
   [[nodiscard]] Eigen::Index rows() const { return rows_; }
 
@@ -39,19 +39,6 @@ private:
   std::unique_ptr<Factors> f_;
   Eigen::Index rows_ = 0;
   int velocity_rows_ = 0;
-};
-
-/// Adaptor that lets Eigen's GMRES use a kept BlockTriangularPreconditioner.
-class KeptBlockPreconditioner {
-public:
-  using StorageIndex = int;
-  enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
-  template <typename M> KeptBlockPreconditioner& analyzePattern(const M&) { return *this; }
-  template <typename M> KeptBlockPreconditioner& factorize(const M&) { return *this; }
-  template <typename M> KeptBlockPreconditioner& compute(const M&) { return *this; }
-  template <typename Rhs> Eigen::VectorXd solve(const Rhs& b) const { return kept->apply(Eigen::VectorXd(b)); }
-  [[nodiscard]] Eigen::ComputationInfo info() const { return Eigen::Success; }
-  const BlockTriangularPreconditioner* kept = nullptr;
 };
 
 } // namespace rbc::coupled

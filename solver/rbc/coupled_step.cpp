@@ -6,6 +6,7 @@
 #include "solver/rbc/block_preconditioner.hpp"
 #include "solver/rbc/cell_measurement.hpp"
 #include "solver/rbc/implicit_springs.hpp"
+#include "solver/rbc/kept_preconditioner.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <unsupported/Eigen/IterativeSolvers>
@@ -226,27 +227,14 @@ namespace {
 /// Largest accepted relative residual of the coupled solve (the direct solve reaches ~3e-11).
 constexpr double max_relative_residual = 1e-6;
 
-/// Preconditioner for Eigen's GMRES: the exact LDL^T factor of an earlier step's matrix.
-class EarlierFactor {
-public:
-  using StorageIndex = int;
-  enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
-  template <typename M> EarlierFactor& analyzePattern(const M&) { return *this; }
-  template <typename M> EarlierFactor& factorize(const M&) { return *this; }
-  template <typename M> EarlierFactor& compute(const M&) { return *this; }
-  template <typename Rhs> Eigen::VectorXd solve(const Rhs& b) const { return kept->solve(Eigen::VectorXd(b)); }
-  [[nodiscard]] Eigen::ComputationInfo info() const { return Eigen::Success; }
-  const CoupledStep::Factor* kept = nullptr;
-};
-
 /// GMRES on the flipped system with a kept preconditioner; true if it converged and the true
 /// residual passes. Eigen's GMRES is left-preconditioned: it converges on the preconditioned
 /// residual, and with a stale preconditioner the true one can stay far larger (1.2e-6 near rest,
 /// theta0 = 0, k_B = 2e-9 N), hence the second check.
-template <typename Preconditioner, typename Kept>
+template <typename Kept>
 bool gmres_converged(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, const Kept* kept,
                      int max_iterations, Eigen::VectorXd& x, StepDiagnostics& d) {
-  Eigen::GMRES<Eigen::SparseMatrix<double>, Preconditioner> gmres;
+  Eigen::GMRES<Eigen::SparseMatrix<double>, KeptPreconditioner<Kept>> gmres;
   gmres.preconditioner().kept = kept;
   gmres.setTolerance(1e-11);
   gmres.setMaxIterations(max_iterations);
@@ -286,12 +274,12 @@ bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& sym,
   // refactorisation (velocity block + Schur approximation) costs ~60 ms, a tenth of the LDL^T's.
   constexpr int max_iterations = 150;
   if (block_ && block_->rows() == unknowns_ && !refactor_step &&
-      gmres_converged<KeptBlockPreconditioner>(sym, b, block_.get(), max_iterations, x, d))
+      gmres_converged(sym, b, block_.get(), max_iterations, x, d))
     return true;
   if (!block_) block_ = std::make_unique<BlockTriangularPreconditioner>();
   block_->compute(sym, velocity_rows_, p_.schur_beta);
   ++d.factorisations;
-  return gmres_converged<KeptBlockPreconditioner>(sym, b, block_.get(), max_iterations, x, d);
+  return gmres_converged(sym, b, block_.get(), max_iterations, x, d);
 }
 
 void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, Eigen::VectorXd& x,
@@ -300,7 +288,7 @@ void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& sym, const Eigen
   // (Vanderbei, SIAM J. Optim. 5:100, 1995). Between refactorisations GMRES solves the current
   // system with the kept factor as preconditioner (~18 iterations), and refactors if it fails.
   if (factor_ && factor_->rows() == unknowns_ && !refactor_step &&
-      gmres_converged<EarlierFactor>(sym, b, factor_.get(), 40, x, d))
+      gmres_converged(sym, b, factor_.get(), 40, x, d))
     return;
   factor_ = std::make_unique<Factor>();
   // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after

@@ -1,11 +1,12 @@
 // The block-triangular preconditioner of the coupled solve (block_preconditioner.hpp): its
-// application inverts P = [A B^T; 0 -S^] exactly, GMRES with it reaches the direct solution of a
+// solve() inverts P = [A B^T; 0 -S^] exactly, GMRES with it reaches the direct solution of a
 // real coupled system, and bad input is an error, not a crash.
 #include "solver/common/error.hpp"
 #include "solver/membrane/polygon.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
 #include "solver/rbc/cell_placement.hpp"
 #include "solver/rbc/coupled_step.hpp"
+#include "solver/rbc/kept_preconditioner.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseLU>
@@ -59,7 +60,7 @@ TEST(BlockTriangularPreconditioner, ApplyInvertsTheBlockTriangle) {
   Eigen::VectorXd pv(m.rows());
   pv.head(nv) = a * v.head(nv) + bt * v.tail(np);
   pv.tail(np) = -(s_hat * v.tail(np));
-  EXPECT_LT((pre.apply(pv) - v).norm(), 1e-9 * v.norm());
+  EXPECT_LT((pre.solve(pv) - v).norm(), 1e-9 * v.norm());
 }
 
 TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
@@ -70,7 +71,7 @@ TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
   const Eigen::VectorXd direct = lu.solve(b);
   BlockTriangularPreconditioner pre;
   pre.compute(m, nv, 3.0);
-  Eigen::GMRES<Sparse, KeptBlockPreconditioner> gmres;
+  Eigen::GMRES<Sparse, KeptPreconditioner<BlockTriangularPreconditioner>> gmres;
   gmres.preconditioner().kept = &pre;
   gmres.setTolerance(1e-11);
   gmres.setMaxIterations(150);
