@@ -10,8 +10,8 @@
 // paper's step the velocity block is dominated by viscosity (nu dt/d0^2 = 250 in the plasma,
 // 1,250 inside), the Stokes regime, where the viscosity-weighted pressure mass matrix is the
 // spectrally equivalent choice; the lumped diagonal of B diag(A)^-1 B^T is that matrix in MPS
-// form, and beta scales it. Only A is factorised (CHOLMOD simplicial LL^T, 12x cheaper than the
-// LDL^T of all of M: solver/rbc/BENCHMARKS.md), and the factors are kept for several steps.
+// form, and beta scales it. A and the pressure-sized S^ get CHOLMOD simplicial LL^T factors (A's
+// is 12x cheaper than the LDL^T of all of M: solver/rbc/BENCHMARKS.md), kept for several steps.
 #include <Eigen/Sparse>
 
 #include <memory>

@@ -102,7 +102,7 @@ std::vector<KeyInfo> make_table() {
                       "GMRES preconditioner of the coupled solve: \"block_triangular\" (kept LL^T factors of the "
                       "velocity block and of a lumped Schur complement, block_preconditioner.hpp; falls back to "
                       "\"ldlt\" if it does not converge) or \"ldlt\" (a kept sparse LDL^T factor of the whole "
-                      "system, 2.5x slower per step: solver/rbc/BENCHMARKS.md)"});
+                      "system; 2.4-2.6x slower per step idle, 1.75x with two runs at once: solver/rbc/BENCHMARKS.md)"});
   t.push_back(real("schur_beta", "1", &P::schur_beta, 0.0, 1e3, true,
                    "scale beta of the lumped Schur approximation C + beta diag(B diag(A)^-1 B^T) of "
                    "coupled_preconditioner = \"block_triangular\""));
