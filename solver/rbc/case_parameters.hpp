@@ -38,10 +38,10 @@ struct CaseParameters {
   long packing_iterations = 300;          ///< initial particle packing sweeps (0 = off)
   double courant = 1.0;
   double dt_max_s = 4.0e-5;             ///< upper bound of the time step (walls at rest)
-  long refactor_every_steps = 10;
-  std::string coupled_preconditioner = "block_triangular"; ///< GMRES preconditioner of the coupled solve
-  double schur_beta = 3.0;                    ///< scale of the lumped Schur approximation
   // Coupled solve (see coupled_step.hpp)
+  long refactor_every_steps = 10;
+  std::string coupled_preconditioner = "block_triangular"; ///< GMRES preconditioner, block_preconditioner.hpp
+  double schur_beta = 3.0;                                 ///< scale of the lumped Schur approximation
   bool area_constraint = true;
   std::string spring_hessian = "gauss_newton"; ///< implicit spring stiffness, see implicit_springs.hpp
   double stabiliser_tau_over_dt = 0.004;

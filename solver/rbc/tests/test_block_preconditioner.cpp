@@ -45,7 +45,7 @@ std::pair<Sparse, int> coupled_system() {
 }
 } // namespace
 
-TEST(BlockTriangularPreconditioner, ApplyInvertsTheBlockTriangle) {
+TEST(BlockTriangularPreconditioner, SolveInvertsTheBlockTriangle) {
   const auto [m, nv] = coupled_system();
   const Eigen::Index np = m.rows() - nv;
   constexpr double beta = 3.0;
