@@ -5,6 +5,7 @@ add_library(rbc_analysis
   angle_series.cpp
   angle_unwrapping.cpp
   motion_metrics.cpp
+  motion_segments.cpp
   run_directory.cpp
   capillary_number.cpp
   periodic_interpolation.cpp
@@ -25,7 +26,7 @@ add_executable(rbc-analyze main.cpp)
 target_link_libraries(rbc-analyze PRIVATE rbc_analysis CLI11::CLI11 rbc_build_flags)
 
 rbc_add_gtest(test_analysis LABEL unit TIMEOUT 60
-  SOURCES tests/test_angle_series.cpp tests/test_motion_classification.cpp
+  SOURCES tests/test_angle_series.cpp tests/test_motion_classification.cpp tests/test_motion_segments.cpp
           tests/test_capillary_number.cpp tests/test_elastic_resistance.cpp tests/test_shape_commands.cpp
   LIBRARIES rbc_analysis)
 

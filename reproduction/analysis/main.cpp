@@ -1,5 +1,7 @@
 // rbc-analyze — stage 3 of mps-rbc: reads only files.
 //   rbc-analyze RUN_DIR                       motion class and metrics -> RUN_DIR/summary.json
+//                                             (and the mode census -> RUN_DIR/motion_segments.json)
+//   rbc-analyze segments RUN_DIR              the mode census only (summary.json untouched)
 //   rbc-analyze elastic-force --shape ...     F_Mem/F_Fld against L* (Sec. III D, Fig. 6)
 //   rbc-analyze transition-lines --shape ...  F*_Max = 1.17 / 1.33 lines of Fig. 5
 // Exit codes: 0 success (a plot failure is reported but does not fail the command),
@@ -35,6 +37,15 @@ int run(int argc, char** argv) {
   app.add_option("--min-cycles", run_options.motion.min_cycles, "whole cycles needed to decide [-]")
       ->check(CLI::Range(1, 1000));
   app.add_flag("--no-plots", no_plots, "write the JSON/CSV results only");
+
+  // --- segments ---
+  std::string seg_dir;
+  SegmentSettings seg;
+  auto* segments = app.add_subcommand("segments", "mode census only: RUN_DIR/motion_segments.json (summary.json untouched)");
+  segments->add_option("RUN_DIR", seg_dir, "run directory with angles.csv")->required();
+  segments->add_option("--transient-gamma-t", seg.transient_gamma_t,
+                       "discard the series before this normalised time gamma_t [-]")
+      ->check(CLI::NonNegativeNumber);
 
   // --- elastic-force ---
   ElasticForceRequest ef;
@@ -73,6 +84,12 @@ int run(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
+  if (*segments) {
+    const MotionSegments census = write_motion_segments(seg_dir, seg);
+    std::cout << "modes: " << (census.modes.empty() ? "-" : census.modes) << " (" << census.reason << ")\n"
+              << "wrote " << (std::filesystem::path(seg_dir) / "motion_segments.json").string() << "\n";
+    return 0;
+  }
   if (*elastic) {
     ef.mapping = parse_capillary_mapping(ef_mapping, "--mapping");
     ef.interpolation = parse_periodic_kind(ef_interp, "--interpolation");
@@ -105,7 +122,9 @@ int run(int argc, char** argv) {
   if (result.summary.gammaT_LA)
     std::cout << "gammaT_LA = " << result.summary.gammaT_LA->mean << " +- " << result.summary.gammaT_LA->spread
               << " over " << result.summary.cycles_LA << " cycles\n";
-  std::cout << "wrote " << (std::filesystem::path(run_dir) / "summary.json").string() << "\n";
+  std::cout << "modes: " << (result.segments.modes.empty() ? "-" : result.segments.modes) << " ("
+            << result.segments.reason << ")\n";
+  std::cout << "wrote " << (std::filesystem::path(run_dir) / "summary.json").string() << ", motion_segments.json\n";
   if (!no_plots) report_plots(result.plots);
   return 0;
 }

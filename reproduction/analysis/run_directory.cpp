@@ -6,11 +6,41 @@
 
 namespace rbc::analysis {
 
-RunAnalysis analyse_run_directory(const std::filesystem::path& run_dir, const RunAnalysisOptions& options) {
+namespace {
+std::filesystem::path angles_file_of(const std::filesystem::path& run_dir) {
   namespace fs = std::filesystem;
   require(fs::is_directory(run_dir), "RUN_DIR: '", run_dir.string(), "' is not a directory");
   const fs::path angles = run_dir / "angles.csv";
   require(fs::exists(angles), "RUN_DIR: '", run_dir.string(), "' holds no angles.csv");
+  return angles;
+}
+
+MotionSegments write_census(const std::filesystem::path& run_dir, const std::filesystem::path& angles,
+                            const AngleSeries& series, const SegmentSettings& settings) {
+  MotionSegments census = segment_motion(series, settings);
+  nlohmann::json j = to_json(census, settings);
+  j["source"] = angles.string();
+  j["samples"] = series.size();
+  write_text_atomically(run_dir / "motion_segments.json", j.dump(2) + "\n");
+  return census;
+}
+
+SegmentSettings census_settings(const MotionSettings& motion) {
+  SegmentSettings s;
+  s.transient_gamma_t = motion.transient_gamma_t;
+  s.max_unwrap_step_over_pi = motion.max_unwrap_step_over_pi;
+  return s;
+}
+} // namespace
+
+MotionSegments write_motion_segments(const std::filesystem::path& run_dir, const SegmentSettings& settings) {
+  const std::filesystem::path angles = angles_file_of(run_dir);
+  return write_census(run_dir, angles, read_angle_series(angles), settings);
+}
+
+RunAnalysis analyse_run_directory(const std::filesystem::path& run_dir, const RunAnalysisOptions& options) {
+  namespace fs = std::filesystem;
+  const fs::path angles = angles_file_of(run_dir);
 
   RunAnalysis result;
   const AngleSeries series = read_angle_series(angles);
@@ -20,6 +50,8 @@ RunAnalysis analyse_run_directory(const std::filesystem::path& run_dir, const Ru
   result.json["samples"] = series.size();
   result.json["gamma_t_range"] = {series.gamma_t.empty() ? 0.0 : series.gamma_t.front(),
                                   series.gamma_t.empty() ? 0.0 : series.gamma_t.back()};
+
+  result.segments = write_census(run_dir, angles, series, census_settings(options.motion));
 
   // The summary is the result: it is on disk before any plotting is attempted.
   const fs::path summary_file = run_dir / "summary.json";

@@ -95,6 +95,10 @@ foreach(tier IN LISTS REPRO_TIERS)
       set(needed ${fig6_fixtures})
     elseif(fig STREQUAL "fig5")
       set(needed ${fig5_fixtures})
+      # fig5.no_intermittency also reads the mode census of the alpha = 1 cases of Figs. 3-4.
+      foreach(case IN LISTS REPRO_${tier}_fig4_CASES)
+        list(APPEND needed repro_${tier}_analyze_${case})
+      endforeach()
     endif()
     if(NOT needed)
       continue()  # e.g. Figs. 4, 7, 8 in the quick tier: no case that supports their claims
@@ -120,10 +124,13 @@ add_test(NAME repro.quick.inconsistencies
 set_tests_properties(repro.quick.inconsistencies PROPERTIES LABELS "reproduction-quick;reproduction" TIMEOUT 60)
 
 # The scripts' logic with stand-in executables (seconds): Fig. 5's bisection and its reuse of
-# finished runs; run_case.py --continue and --check.
+# finished runs; run_case.py --continue and --check; figure_verdicts.py's census check.
 add_test(NAME repro_bisect_transition
   COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_bisect_transition.py)
 set_tests_properties(repro_bisect_transition PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME repro_figure_verdicts
+  COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_figure_verdicts.py)
+set_tests_properties(repro_figure_verdicts PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME repro_run_case
   COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_run_case.py)
 set_tests_properties(repro_run_case PROPERTIES LABELS unit TIMEOUT 120)

@@ -49,6 +49,13 @@ def classify(a, m, base_id, alpha, analyze_args, end_gamma_t):
         s = rc.read_json(os.path.join(run, "summary.json")) or {}
     else:
         print("bisect_transition.py: reusing the finished run %s (same settings)" % run, flush=True)
+        if not os.path.exists(os.path.join(run, "motion_segments.json")):
+            # A run analysed before the mode census existed: add only the census (summary.json
+            # stays, a restored run's thinned angles.csv would change its periods).
+            transient = [x for k, x in zip(analyze_args, analyze_args[1:]) if k == "--transient-gamma-t"]
+            if subprocess.call([os.path.join(a.bin_dir, "rbc-analyze"), "segments", run] +
+                               (["--transient-gamma-t", transient[0]] if transient else [])) != 0:
+                return "error", run, reused
     motion = s.get("motion", "undetermined")
     cls = ("tumbling" if motion == "tumbling" else
            "tank-treading side" if motion in ("tank-treading", "rotational-oscillation") else motion)

@@ -166,6 +166,8 @@ class Figure:
             ok = len(pts) == n and all(p[1] < q[1] for p, q in zip(pts, pts[1:]))
             return dict(r, paper=ref.get("text"), ours=pts, status="pass" if ok else "fail",
                         detail="%d of %d Ca_B values bisected" % (len(pts), n))
+        if kind == "no_intermittency":
+            return self.judge_no_intermittency(chk, ref, r)
         if kind == "trend":
             pts = []
             for c in chk["cases"]:
@@ -179,6 +181,33 @@ class Figure:
             return dict(r, paper=ref.get("text"), ours=pts, status="pass" if ok else "fail",
                         detail="%d cases classified %s" % (len(pts), chk["among"]))
         return {"status": "fail", "detail": "unknown check kind " + kind}
+
+    def judge_no_intermittency(self, chk, ref, r):
+        """Passes if no run of the listed cases (and, with bisection_runs, of every Fig. 5 bisection)
+        has both turning and bounded half membrane cycles in its mode census (rbc-analyze's
+        motion_segments.json; rules in CLASSIFICATION.md). A run without a census fails the check:
+        nothing is assumed about it."""
+        dirs = [rc.run_dir(self.root, self.tier, c) for c in chk["cases"]]
+        if chk.get("bisection_runs"):
+            for path in sorted(glob.glob(os.path.join(rc.figure_dir(self.root, self.tier, "fig5"), "bisection_ca*.json"))):
+                dirs += [run["run_dir"] for run in (rc.read_json(path) or {}).get("runs", [])]
+        missing, both, undetermined = [], [], []
+        for d in dirs:
+            census = rc.read_json(os.path.join(d, "motion_segments.json"))
+            name = os.path.basename(d)
+            if census is None:
+                missing.append(name)
+            elif not census.get("determined"):
+                undetermined.append("%s (%s)" % (name, census.get("reason")))
+            elif census.get("both_modes"):
+                both.append("%s: %s" % (name, census.get("modes")))
+        r.update(paper=ref.get("text"), ours=both or "none of %d runs" % (len(dirs) - len(missing) - len(undetermined)))
+        detail = "%d runs; both modes in %d; census undetermined for %d%s" % (
+            len(dirs), len(both), len(undetermined), (": " + "; ".join(undetermined)) if undetermined else "")
+        if missing:
+            return dict(r, status="fail", detail="no motion_segments.json for %s (run rbc-analyze segments RUN_DIR); %s" % (
+                ", ".join(missing), detail))
+        return dict(r, status="pass" if not both else "fail", detail=detail)
 
     def verdicts(self):
         out = []

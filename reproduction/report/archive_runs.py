@@ -3,7 +3,7 @@
 longer than one working session can be completed over several, and its report rebuilt.
 
   save    copies, for every case of the tier with a summary.json under ROOT/TIER/runs, the
-          files the report reads (summary.json, repro_case.json), the effective case.toml,
+          files the report reads (summary.json, motion_segments.json, repro_case.json), the effective case.toml,
           the run log, and angles.csv thinned to every --every-th row and to the columns the
           plots and the conservation checks use, into DEST/CASE/; and the same for every Fig. 5
           bisection run under ROOT/TIER/figures/fig5/runs, into fig5_runs/RUN/ beside DEST, and
@@ -41,7 +41,7 @@ import repro_common as rc  # noqa: E402
 KEPT_COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perimeter_m",
                 "inner_particles_outside", "inner_density_mean_deviation", "inner_density_max_deviation",
                 "transmural_pressure_Pa"]
-COPIED = ["summary.json", "case.toml", "run.log"]
+COPIED = ["summary.json", "motion_segments.json", "case.toml", "run.log"]
 
 
 def fail(message):

@@ -2,7 +2,8 @@
 seconds. The fake rbc-run records its --set values (and --restart) in the run folder, writes a
 checkpoint.bin and logs each call (and exits 143 after the checkpoint, as if killed, when
 $FAKE_INTERRUPT is set); the fake rbc-analyze classes a run as tumbling when its alpha is
-above $FAKE_THRESHOLD (undetermined above $FAKE_UNDETERMINED)."""
+above $FAKE_THRESHOLD (undetermined above $FAKE_UNDETERMINED) and writes a mode census
+(motion_segments.json; `rbc-analyze segments RUN` writes only that)."""
 import os
 import sys
 import textwrap
@@ -30,11 +31,16 @@ if os.environ.get("FAKE_INTERRUPT"):  # killed after its first checkpoint, as by
 
 FAKE_ANALYZE = """#!%s
 import json, os, sys
-run = sys.argv[1]
+census_only = sys.argv[1] == "segments"
+run = sys.argv[2] if census_only else sys.argv[1]
 alpha = float(json.load(open(os.path.join(run, "fake_sets.json"))).get("alpha", 1.0))
 threshold, undetermined_above = float(os.environ.get("FAKE_THRESHOLD", "0.5")), float(os.environ.get("FAKE_UNDETERMINED", "1e9"))
 motion = "undetermined" if alpha > undetermined_above else "tumbling" if alpha > threshold else "rotational-oscillation"
-json.dump({"motion": motion}, open(os.path.join(run, "summary.json"), "w"))
+modes = "TTTT" if motion == "tumbling" else "BBBB"
+json.dump({"determined": True, "modes": modes, "both_modes": False, "census_only": census_only},
+          open(os.path.join(run, "motion_segments.json"), "w"))
+if not census_only:
+    json.dump({"motion": motion}, open(os.path.join(run, "summary.json"), "w"))
 """
 
 

@@ -2,7 +2,8 @@
 """bisect_transition.py with stand-in executables (a fake rbc-run that records its --set values and a
 fake rbc-analyze that classes a run as tumbling above a threshold alpha): the bracket comes from the
 transition lines, halves towards the threshold, an undetermined run stops it with the reason, and
-a second bisection reuses the finished runs whose settings match (and only those)."""
+a second bisection reuses the finished runs whose settings match (and only those), adding only the
+mode census to a reused run that lacks one."""
 import csv
 import os
 import subprocess
@@ -70,6 +71,22 @@ class BisectTransition(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(len(self.calls()), 10)
         self.assertFalse(any(run["reused_earlier_run"] for run in result["runs"]))
+
+    def test_reused_run_without_a_census_gets_only_the_census(self):
+        # A run analysed before the mode census existed (e.g. restored from the archive).
+        self.assertEqual(self.bisect(threshold=0.3)[0].returncode, 0)
+        runs = rc.read_json(os.path.join(rc.figure_dir(self.root, "full", "fig5"), "bisection_ca0.5.json"))["runs"]
+        for run in runs:
+            os.remove(os.path.join(run["run_dir"], "motion_segments.json"))
+            rc.write_json_atomically(os.path.join(run["run_dir"], "summary.json"), {"motion": rc.read_json(
+                os.path.join(run["run_dir"], "summary.json"))["motion"], "archived_summary": True})
+        r, result = self.bisect(threshold=0.3)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(len(self.calls()), 5)  # nothing run again
+        for run in result["runs"]:
+            census = rc.read_json(os.path.join(run["run_dir"], "motion_segments.json"))
+            self.assertTrue(census["census_only"])
+            self.assertTrue(rc.read_json(os.path.join(run["run_dir"], "summary.json"))["archived_summary"])
 
     def test_undetermined_run_stops_with_the_reason(self):
         r, result = self.bisect(threshold=0.3, undetermined_above=0.32)

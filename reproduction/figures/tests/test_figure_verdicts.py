@@ -1,0 +1,65 @@
+#!/usr/bin/python3
+"""figure_verdicts.py's no_intermittency check on hand-written mode censuses: it passes only if
+every run has a census and none has both modes, and names the runs that do or that lack one."""
+import os
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+import repro_common as rc  # noqa: E402
+from figure_verdicts import Figure  # noqa: E402
+
+CHECK = {"id": "test.no_intermittency", "figure": "fig5", "kind": "no_intermittency", "ref": "motion.no_intermittency",
+         "cases": ["alpha1_ca1", "alpha1_ca0.7"], "bisection_runs": True, "tiers": ["full"]}
+
+
+class NoIntermittency(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.root = self.tmp.name
+        self.fig = Figure(self.root, "full", "fig5")
+        self.bisection_run = os.path.join(rc.figure_dir(self.root, "full", "fig5"), "runs", "ca1_alpha1.2")
+        rc.write_json_atomically(os.path.join(rc.figure_dir(self.root, "full", "fig5"), "bisection_ca1.json"),
+                                 {"ca_b": 1.0, "runs": [{"alpha": 1.2, "run_dir": self.bisection_run}]})
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def census(self, run_dir, modes, determined=True):
+        os.makedirs(run_dir, exist_ok=True)
+        rc.write_json_atomically(os.path.join(run_dir, "motion_segments.json"),
+                                 {"determined": determined, "modes": modes, "reason": "test",
+                                  "both_modes": determined and "T" in modes and "B" in modes})
+
+    def judge(self):
+        return self.fig.judge(CHECK)
+
+    def test_single_mode_runs_pass(self):
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca1"), "BBBB")
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca0.7"), "TTTT")
+        self.census(self.bisection_run, "TmTT")
+        v = self.judge()
+        self.assertEqual(v["status"], "pass", v)
+        self.assertEqual(v["ours"], "none of 3 runs")
+
+    def test_a_run_with_both_modes_fails_and_is_named(self):
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca1"), "BBBB")
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca0.7"), "TBTTT")
+        self.census(self.bisection_run, "BBBB")
+        v = self.judge()
+        self.assertEqual(v["status"], "fail", v)
+        self.assertEqual(v["ours"], ["alpha1_ca0.7: TBTTT"])
+
+    def test_a_missing_census_fails_and_an_undetermined_one_is_listed(self):
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca1"), "T", determined=False)
+        self.census(self.bisection_run, "BBBB")
+        v = self.judge()
+        self.assertEqual(v["status"], "fail", v)
+        self.assertIn("no motion_segments.json for alpha1_ca0.7", v["detail"])
+        self.assertIn("undetermined for 1: alpha1_ca1", v["detail"])
+
+
+if __name__ == "__main__":
+    unittest.main()
