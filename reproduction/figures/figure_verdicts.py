@@ -234,6 +234,8 @@ class Figure:
                       "Phi_OA_over_pi", "T_LA_over_T_Mem", "cycles_Mem", "membrane_sense"]:
                 row[k] = s.get(k)
             row["Phi_LA_over_pi_paper_frame"] = dig(s, "paper_frame.Phi_LA_over_pi")
+            census = rc.read_json(os.path.join(rc.run_dir(self.root, self.tier, c), "motion_segments.json")) or {}
+            row["modes_per_half_cycle"] = census.get("modes") if census.get("determined") else None
             rows.append(row)
         return rows
 

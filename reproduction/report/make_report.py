@@ -9,6 +9,7 @@ Exits 0 when the report was written: the pass/fail of the figures is their verdi
 """
 import argparse
 import datetime
+import glob
 import json
 import os
 import shutil
@@ -18,6 +19,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "figures"))
 import repro_common as rc  # noqa: E402
+from figure_verdicts import load_references  # noqa: E402
 from window_metrics import window_metrics  # noqa: E402
 
 STUDY_WINDOW = (30.0, 80.0)  # gamma_t window of the study table (every study run covers it)
@@ -71,6 +73,39 @@ def study_section(a, m):
             % (os.path.relpath(folder, a.root), STUDY_WINDOW[0], STUDY_WINDOW[1]), "",
             "| study run | case | changed from the tier | Φ_LA/π | std/π | γ̇T_Mem | motion (rbc-analyze) | wall time s |",
             "|---|---|---|---|---|---|---|---|"] + rows + [""]
+
+
+MODES_LEGEND = ("*modes*: rbc-analyze's mode census (`motion_segments.json`), one letter per half membrane cycle "
+                "after the transient: T the long axis turned with the membrane (tumbling), B it stayed bounded, "
+                "m in between (reproduction/analysis/CLASSIFICATION.md, 'Mode census').")
+
+
+def bisection_section(a, fdir):
+    """Fig. 5 side by side: per bisected Ca_B the alpha on our F*_Max lines, every run with its class
+    and modes, our transition alpha and the paper's where it gives one."""
+    refs = load_references()
+    rows = []
+    for path in sorted(glob.glob(os.path.join(fdir, "bisection_ca*.json")),
+                       key=lambda p: (rc.read_json(p) or {}).get("ca_b", 0.0)):
+        b = rc.read_json(path) or {}
+        runs = []
+        for r in sorted(b.get("runs", []), key=lambda r: r["alpha"]):
+            census = rc.read_json(os.path.join(r["run_dir"], "motion_segments.json")) or {}
+            modes = census.get("modes") if census.get("determined") else None
+            runs.append("%.4g %s%s" % (r["alpha"], "tumbles" if r["class"] == "tumbling" else
+                                       "bounded" if r["class"] == "tank-treading side" else r["class"],
+                                       " (%s)" % modes if modes else ""))
+        paper = refs.get("motion.transition.alpha_at_Ca_B_%g" % b.get("ca_b", float("nan")), {}).get("value")
+        transition = ("%.4g ± %.2g" % (b["alpha_transition"], b["bracket_half_width"])
+                      if b.get("alpha_transition") is not None else "— (%s)" % b.get("reason", "bisection not finished"))
+        rows.append("| %s | %s | %s | %s | %s |" % (fmt(b.get("ca_b")), fmt(b.get("alpha_lines")), "; ".join(runs),
+                                                   transition, fmt(paper)))
+    if not rows:
+        return []
+    return ["Bisections (`figures/fig5/bisection_ca*.json`): the bracket starts from our F*_Max = 1.17 / 1.33 lines "
+            "and is halved on the motion class of each run (bounded = tank-treading or rotational oscillation).", "",
+            "| Ca_B | alpha on F*_Max = 1.17 / 1.33 (ours) | runs: alpha, class (modes) | transition alpha (ours) | paper |",
+            "|---|---|---|---|---|"] + rows + ["", MODES_LEGEND, ""]
 
 
 def main():
@@ -146,14 +181,19 @@ def main():
         if v["rows"]:
             body.append("Our runs (`%s/%s.csv`):" % (os.path.relpath(fdir, rc.tier_dir(a.root, a.tier)), fig))
             body.append("")
-            body.append("| case | Ca_B | alpha | motion | γ̇T_Mem | γ̇T_LA | Φ_LA/π (paper frame) | Φ_OA/π | T_LA/T_Mem | cycles | wall time s |")
-            body.append("|---|---|---|---|---|---|---|---|---|---|---|")
+            body.append("| case | Ca_B | alpha | motion | γ̇T_Mem | γ̇T_LA | Φ_LA/π (paper frame) | Φ_OA/π | T_LA/T_Mem | cycles | modes | wall time s |")
+            body.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
             for r in v["rows"]:
-                body.append("| %s | %s | %s | %s | %s ± %s | %s | %s | %s | %s | %s | %s |" % (
+                body.append("| %s | %s | %s | %s | %s ± %s | %s | %s | %s | %s | %s | %s | %s |" % (
                     r["case"], fmt(r["Ca_B"]), fmt(r["alpha"]), fmt(r["motion"]), fmt(r["gammaT_Mem"]),
                     fmt(r["gammaT_Mem_spread"]), fmt(r["gammaT_LA"]), fmt(r["Phi_LA_over_pi_paper_frame"]),
-                    fmt(r["Phi_OA_over_pi"]), fmt(r["T_LA_over_T_Mem"]), fmt(r["cycles_Mem"]), fmt(r["wall_time_s"])))
+                    fmt(r["Phi_OA_over_pi"]), fmt(r["T_LA_over_T_Mem"]), fmt(r["cycles_Mem"]),
+                    fmt(r.get("modes_per_half_cycle")), fmt(r["wall_time_s"])))
             body.append("")
+            body.append(MODES_LEGEND)
+            body.append("")
+        if fig == "fig5":
+            body.extend(bisection_section(a, fdir))
         body.append("Verdicts, paper vs ours:")
         body.append("")
         body.append("| verdict | check | reference (data_ref) | paper | ours | allowed | note |")
