@@ -73,12 +73,27 @@ def particles_needed(manifest, tier, case_ids):
 
 
 def parse_sets(sets_list):
-    """run_case.py's --set key=value list as {key: float}; a later key wins."""
+    """run_case.py's --set key=value list as {key: float, or bool for true/false}; a later key wins.
+    Anything else is refused with the offending item (rbc-run's keys are numbers, booleans and the
+    few string keys that the case files set)."""
     extra = {}
     for kv in sets_list:
-        k, _, v = kv.partition("=")
-        extra[k] = float(v)
+        k, sep, v = kv.partition("=")
+        if not sep or not k:
+            raise ValueError("--set '%s': expected key=value" % kv)
+        if v in ("true", "false"):
+            extra[k] = v == "true"
+            continue
+        try:
+            extra[k] = float(v)
+        except ValueError:
+            raise ValueError("--set %s: value '%s' is neither a number nor true/false" % (k, v)) from None
     return extra
+
+
+def set_value_text(v):
+    """A --set value as rbc-run reads it (TOML booleans are lower case)."""
+    return ("true" if v else "false") if isinstance(v, bool) else "%r" % v
 
 
 def run_settings(manifest, tier, case_id, extra=None):

@@ -51,14 +51,18 @@ def main():
         sys.exit("run_case.py: unknown --tier '%s' (known: %s)" % (a.tier, ", ".join(m["tiers"])))
     if a.case not in m["cases"]:
         sys.exit("run_case.py: unknown --case '%s' (not in %s)" % (a.case, rc.MANIFEST))
-    sets, particles, physical = rc.run_settings(m, a.tier, a.case, rc.parse_sets(a.set))
+    try:
+        extra = rc.parse_sets(a.set)
+    except ValueError as e:
+        p.error(str(e))
+    sets, particles, physical = rc.run_settings(m, a.tier, a.case, extra)
     shape = rc.shape_path(a.root, a.tier, particles)
     if not os.path.exists(shape):
         sys.exit("run_case.py: shape file %s missing (run rbc-shape --n %d first)" % (shape, particles))
     cmd = [os.path.join(a.bin_dir, "rbc-run"), os.path.join(rc.CASES_DIR, m["cases"][a.case]["file"]),
            "--shape", shape, "--set", "progress_every_s=30"]
     for k, v in sets.items():
-        cmd += ["--set", "%s=%r" % (k, v)]
+        cmd += ["--set", "%s=%s" % (k, rc.set_value_text(v))]
     if a.check:
         print(" ".join(cmd + ["--check"]), flush=True)
         sys.exit(subprocess.call(cmd + ["--check"]))

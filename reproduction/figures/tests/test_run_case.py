@@ -51,6 +51,15 @@ class RunCase(unittest.TestCase):
         sets = rc.read_json(os.path.join(self.run_dir, "fake_sets.json"))
         self.assertEqual(sets["restarted_from"], self.run_dir)
 
+    def test_boolean_set_reaches_rbc_run_in_toml_spelling_and_a_bad_value_is_refused(self):
+        r = self.run_case("--set", "shifting_sees_membrane=false", "--set", "end_gamma_t=20")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(rc.read_json(os.path.join(self.run_dir, "fake_sets.json"))["shifting_sees_membrane"], "false")
+        self.assertIs(self.meta()["set"]["shifting_sees_membrane"], False)
+        r = self.run_case("--set", "shifting_sees_membrane=no")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("shifting_sees_membrane: value 'no' is neither a number nor true/false", r.stderr)
+
     def test_continue_refusals_name_the_problem(self):
         r = self.run_case("--continue")
         self.assertNotEqual(r.returncode, 0)
