@@ -184,14 +184,17 @@ class Figure:
 
     def judge_no_intermittency(self, chk, ref, r):
         """Passes if no run of the listed cases (and, with bisection_runs, of every Fig. 5 bisection)
-        has both turning and bounded half membrane cycles in its mode census (rbc-analyze's
-        motion_segments.json; rules in CLASSIFICATION.md). A run without a census fails the check:
-        nothing is assumed about it."""
+        alternates between the two modes: at least two switches between turning and bounded half
+        membrane cycles in its mode census (rbc-analyze's motion_segments.json; CLASSIFICATION.md),
+        i.e. T..B..T or B..T..B, "the two modes occur alternately" (Sec. IV). A single switch is
+        listed but not counted: it may be the cell settling (e.g. one start-up tumble and then
+        oscillation) or the start of an alternation that a longer run would show. A run without a
+        census fails the check: nothing is assumed about it."""
         dirs = [rc.run_dir(self.root, self.tier, c) for c in chk["cases"]]
         if chk.get("bisection_runs"):
             for path in sorted(glob.glob(os.path.join(rc.figure_dir(self.root, self.tier, "fig5"), "bisection_ca*.json"))):
                 dirs += [run["run_dir"] for run in (rc.read_json(path) or {}).get("runs", [])]
-        missing, both, undetermined = [], [], []
+        missing, alternating, one_switch, undetermined = [], [], [], []
         for d in dirs:
             census = rc.read_json(os.path.join(d, "motion_segments.json"))
             name = os.path.basename(d)
@@ -199,15 +202,19 @@ class Figure:
                 missing.append(name)
             elif not census.get("determined"):
                 undetermined.append("%s (%s)" % (name, census.get("reason")))
-            elif census.get("both_modes"):
-                both.append("%s: %s" % (name, census.get("modes")))
-        r.update(paper=ref.get("text"), ours=both or "none of %d runs" % (len(dirs) - len(missing) - len(undetermined)))
-        detail = "%d runs; both modes in %d; census undetermined for %d%s" % (
-            len(dirs), len(both), len(undetermined), (": " + "; ".join(undetermined)) if undetermined else "")
+            elif census.get("mode_switches", 0) >= 2:
+                alternating.append("%s: %s" % (name, census.get("modes")))
+            elif census.get("mode_switches", 0) == 1:
+                one_switch.append("%s: %s" % (name, census.get("modes")))
+        judged = len(dirs) - len(missing) - len(undetermined)
+        r.update(paper=ref.get("text"), ours=alternating or "none of %d runs" % judged)
+        detail = "%d runs; alternating (>= 2 switches) in %d; one switch in %d%s; census undetermined for %d%s" % (
+            len(dirs), len(alternating), len(one_switch), (" (" + "; ".join(one_switch) + ")") if one_switch else "",
+            len(undetermined), (": " + "; ".join(undetermined)) if undetermined else "")
         if missing:
             return dict(r, status="fail", detail="no motion_segments.json for %s (run rbc-analyze segments RUN_DIR); %s" % (
                 ", ".join(missing), detail))
-        return dict(r, status="pass" if not both else "fail", detail=detail)
+        return dict(r, status="pass" if not alternating else "fail", detail=detail)
 
     def verdicts(self):
         out = []

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """figure_verdicts.py's no_intermittency check on hand-written mode censuses: it passes only if
-every run has a census and none has both modes, and names the runs that do or that lack one."""
+every run has a census and none alternates (two or more switches between T and B); it names the
+runs that do, lists those with a single switch, and fails on a run without a census."""
 import os
 import sys
 import tempfile
@@ -29,9 +30,11 @@ class NoIntermittency(unittest.TestCase):
 
     def census(self, run_dir, modes, determined=True):
         os.makedirs(run_dir, exist_ok=True)
+        letters = [c for c in modes if c != "m"]
         rc.write_json_atomically(os.path.join(run_dir, "motion_segments.json"),
                                  {"determined": determined, "modes": modes, "reason": "test",
-                                  "both_modes": determined and "T" in modes and "B" in modes})
+                                  "both_modes": determined and "T" in modes and "B" in modes,
+                                  "mode_switches": sum(a != b for a, b in zip(letters, letters[1:]))})
 
     def judge(self):
         return self.fig.judge(CHECK)
@@ -44,13 +47,21 @@ class NoIntermittency(unittest.TestCase):
         self.assertEqual(v["status"], "pass", v)
         self.assertEqual(v["ours"], "none of 3 runs")
 
-    def test_a_run_with_both_modes_fails_and_is_named(self):
+    def test_alternating_runs_fail_and_are_named(self):
         self.census(rc.run_dir(self.root, "full", "alpha1_ca1"), "BBBB")
         self.census(rc.run_dir(self.root, "full", "alpha1_ca0.7"), "TBTTT")
-        self.census(self.bisection_run, "BBBB")
+        self.census(self.bisection_run, "BBmBTmB")
         v = self.judge()
         self.assertEqual(v["status"], "fail", v)
-        self.assertEqual(v["ours"], ["alpha1_ca0.7: TBTTT"])
+        self.assertEqual(v["ours"], ["alpha1_ca0.7: TBTTT", "ca1_alpha1.2: BBmBTmB"])
+
+    def test_a_single_switch_is_listed_but_does_not_fail(self):
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca1"), "BBBB")
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca0.7"), "TBBBB")  # one start-up tumble
+        self.census(self.bisection_run, "TTmTB")
+        v = self.judge()
+        self.assertEqual(v["status"], "pass", v)
+        self.assertIn("one switch in 2 (alpha1_ca0.7: TBBBB; ca1_alpha1.2: TTmTB)", v["detail"])
 
     def test_a_missing_census_fails_and_an_undetermined_one_is_listed(self):
         self.census(rc.run_dir(self.root, "full", "alpha1_ca1"), "T", determined=False)
