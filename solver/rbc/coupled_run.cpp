@@ -12,6 +12,7 @@
 #include "solver/rbc/coupled_step.hpp"
 #include "solver/rbc/run_output.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -27,6 +28,31 @@ namespace {
 
 std::atomic<int> stop_signal{0};
 extern "C" void on_signal(int sig) { stop_signal = sig; }
+
+/// Handlers for SIGTERM and SIGINT (checkpoint at the next refactorisation step, then exit
+/// 128 + N), and both unblocked: a blocked mask is inherited through fork and exec, so a parent
+/// that blocks SIGTERM (a supervisor reading signals through signalfd does) would otherwise
+/// leave the run deaf to a batch system's SIGTERM until kill -9 loses everything since the last
+/// checkpoint. Returns what was changed, for the log.
+std::string install_stop_handlers() {
+  std::string changed;
+  sigset_t inherited, both;
+  sigemptyset(&both);
+  for (int sig : {SIGTERM, SIGINT}) {
+    struct sigaction action{};
+    action.sa_handler = on_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    struct sigaction before{};
+    ::sigaction(sig, &action, &before);
+    if (before.sa_handler == SIG_IGN) changed += " signal " + std::to_string(sig) + " was ignored;";
+    sigaddset(&both, sig);
+  }
+  ::sigprocmask(SIG_UNBLOCK, &both, &inherited);
+  for (int sig : {SIGTERM, SIGINT})
+    if (sigismember(&inherited, sig) == 1) changed += " signal " + std::to_string(sig) + " was blocked;";
+  return changed.empty() ? "" : "stop signals:" + changed + " both now caught and unblocked";
+}
 
 /// The run log: every line to run.log, and to the terminal.
 class Log {
@@ -148,8 +174,7 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
   if (packing) log.line(packing->text());
   if (restart) log.line("restart from " + o.restart_dir->string() + " at step " + std::to_string(s.step));
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  if (const std::string changed = install_stop_handlers(); !changed.empty()) log.line(changed);
   const bool tty = isatty(STDOUT_FILENO) == 1;
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;

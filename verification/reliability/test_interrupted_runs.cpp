@@ -69,14 +69,21 @@ std::vector<std::string> restart_args(const fs::path& dir, const std::string& en
   return a;
 }
 
-/// fork/exec with stdout+stderr appended to `log`.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+/// fork/exec with stdout+stderr appended to `log`; `blocked`: a signal the child starts with
+/// blocked, as under a parent that blocks it (the mask is inherited through exec).
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log, int blocked = 0) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);
       ::dup2(fd, 2);
+    }
+    if (blocked != 0) {
+      sigset_t set;
+      sigemptyset(&set);
+      sigaddset(&set, blocked);
+      ::sigprocmask(SIG_BLOCK, &set, nullptr);
     }
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -141,6 +148,17 @@ template <typename Ready> bool signal_when(pid_t pid, int sig, Ready ready, doub
   }
   ::kill(pid, sig);
   return true;
+}
+
+/// The signal lines of /proc/PID/status (blocked, ignored, caught masks), for a failure message:
+/// they tell a signal the process never saw from one it saw and did not act on.
+std::string signal_masks(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line, masks;
+  while (std::getline(in, line))
+    if (line.rfind("SigBlk", 0) == 0 || line.rfind("SigIgn", 0) == 0 || line.rfind("SigCgt", 0) == 0)
+      masks += line + "  ";
+  return masks.empty() ? "(no /proc status)" : masks;
 }
 
 /// Turns VTK error output into a test failure flag.
@@ -268,11 +286,29 @@ std::vector<double> last_membrane(const fs::path& dir) {
   return v;
 }
 
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// `dir` continued by restarts against the uninterrupted `ref_dir`. A difference is reported by
+/// its first row, so the message tells a restart that went astray (first difference after the
+/// interruption) from two fresh runs that differ (before it).
 void expect_same_as(const fs::path& dir, const fs::path& ref_dir) {
   const std::string ref = read_text(ref_dir / "angles.csv");
   const std::string got = read_text(dir / "angles.csv");
   ASSERT_FALSE(ref.empty()) << "no uninterrupted run in " << ref_dir;
-  EXPECT_EQ(got, ref) << dir << "/angles.csv differs from the uninterrupted run";
+  if (got != ref) {
+    const auto g = lines_of(got), r = lines_of(ref);
+    std::size_t k = 0;
+    while (k < g.size() && k < r.size() && g[k] == r[k]) ++k;
+    ADD_FAILURE() << dir << "/angles.csv differs from the uninterrupted run, first at line " << k + 1 << " of "
+                  << g.size() << " (uninterrupted: " << r.size() << ")\n  interrupted:   "
+                  << (k < g.size() ? g[k] : "(end)") << "\n  uninterrupted: " << (k < r.size() ? r[k] : "(end)")
+                  << "\nrun.log:\n" << read_text(dir / "run.log");
+  }
   EXPECT_EQ(read_text(dir / "membrane.pvd"), read_text(ref_dir / "membrane.pvd"));
   EXPECT_EQ(read_text(dir / "fluid.pvd"), read_text(ref_dir / "fluid.pvd"));
   EXPECT_EQ(last_membrane(dir), last_membrane(ref_dir)) << "last membrane snapshot differs";
@@ -333,19 +369,38 @@ TEST(ReferenceRun, Uninterrupted) {
   check_readable(reference_dir);
 }
 
-class StopSignal : public ::testing::TestWithParam<int> {};
+/// A stop signal, and whether rbc-run starts with it blocked (inherited from a parent that
+/// blocks it): rbc-run unblocks SIGTERM and SIGINT, so both cases stop the same way.
+struct Stop {
+  int sig;
+  bool blocked_by_parent;
+};
+void PrintTo(const Stop& s, std::ostream* os) { *os << s.sig << (s.blocked_by_parent ? " blocked" : ""); }
+
+class StopSignal : public ::testing::TestWithParam<Stop> {};
 
 TEST_P(StopSignal, WritesCheckpointExitsWithTheSignalsStatusAndRestartsExactly) {
-  const int sig = GetParam();
-  const fs::path dir = fresh_dir(std::string("signal_") + std::to_string(sig));
+  const int sig = GetParam().sig;
+  const bool blocked = GetParam().blocked_by_parent;
+  const fs::path dir = fresh_dir(std::string("signal_") + std::to_string(sig) + (blocked ? "_blocked" : ""));
   const fs::path log = dir.parent_path() / (dir.filename().string() + ".log");
   fs::remove(log);
+  // What this test process inherited: a CI harness that blocks a signal passes the block on to
+  // every rbc-run spawned here.
+  std::cout << "this test process: " << signal_masks(::getpid()) << "\n";
   // The run is set far longer than the test lets it go (1000 steps, ~20 s), so the signal always
-  // reaches a running process however late a loaded machine lets this poll see row 10 (a 30-step
-  // run once finished in the ~0.4 s between, and exited 0). Its end does not enter the case hash.
-  const pid_t pid = spawn(case_args(dir, "25"), log);
-  ASSERT_TRUE(signal_when(pid, sig, [&] { return data_rows(dir / "angles.csv") >= 10; }));
+  // reaches a running process. Its end does not enter the case hash.
+  const pid_t pid = spawn(case_args(dir, "25"), log, blocked ? sig : 0);
+  std::string masks;
+  ASSERT_TRUE(signal_when(pid, sig, [&] {
+    const bool ready = data_rows(dir / "angles.csv") >= 10;
+    if (ready) masks = signal_masks(pid);
+    return ready;
+  }));
+  const std::size_t rows_at_signal = data_rows(dir / "angles.csv");
   const int status = wait_for(pid, 120);
+  SCOPED_TRACE("signal " + std::to_string(sig) + " sent at row " + std::to_string(rows_at_signal) +
+               "; rbc-run's masks then: " + masks);
   ASSERT_TRUE(WIFEXITED(status)) << describe(status) << "\n" << read_text(log);
   // Stopped early is not success (a batch system or CTest must not take it for a finished run),
   // and not a crash either: the status a shell gives a signal, after an orderly exit.
@@ -356,6 +411,9 @@ TEST_P(StopSignal, WritesCheckpointExitsWithTheSignalsStatusAndRestartsExactly) 
   const std::string run_log = read_text(dir / "run.log");
   EXPECT_NE(run_log.find("signal " + std::to_string(sig) + ": checkpoint written"), std::string::npos) << run_log;
   EXPECT_EQ(run_log.find("done:"), std::string::npos) << "the run was meant to be interrupted";
+  if (blocked) {
+    EXPECT_NE(run_log.find("signal " + std::to_string(sig) + " was blocked"), std::string::npos) << run_log;
+  }
   const std::size_t rows = check_angles(dir);
   EXPECT_GE(rows, 11u);
   EXPECT_LT(rows, 1001u);
@@ -371,8 +429,12 @@ TEST_P(StopSignal, WritesCheckpointExitsWithTheSignalsStatusAndRestartsExactly) 
   expect_same_as_uninterrupted_run(dir, end, log);
 }
 
-INSTANTIATE_TEST_SUITE_P(TermAndInt, StopSignal, ::testing::Values(SIGTERM, SIGINT),
-                         [](const auto& info) { return info.param == SIGTERM ? "SIGTERM" : "SIGINT"; });
+INSTANTIATE_TEST_SUITE_P(TermAndInt, StopSignal,
+                         ::testing::Values(Stop{SIGTERM, false}, Stop{SIGINT, false}, Stop{SIGTERM, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.sig == SIGTERM ? "SIGTERM" : "SIGINT") +
+                                  (info.param.blocked_by_parent ? "_blocked_by_parent" : "");
+                         });
 
 TEST(KillNine, OutputsReadableAfterEachKillAndRestartReproducesTheRun) {
   const fs::path dir = fresh_dir("kill9");
