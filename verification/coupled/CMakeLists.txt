@@ -8,7 +8,10 @@ target_compile_definitions(test_coupled_conservation PRIVATE
 add_test(NAME coupled_conservation COMMAND test_coupled_conservation)
 set_tests_properties(coupled_conservation PROPERTIES LABELS verification TIMEOUT 240
   FIXTURES_REQUIRED rbc_shape FIXTURES_SETUP coupled_short_runs)
-set_tests_properties(coupled_conservation PROPERTIES ENVIRONMENT "GTEST_FILTER=-CoupledConservationFull.*")
+set_tests_properties(coupled_conservation PROPERTIES ENVIRONMENT "GTEST_FILTER=-CoupledConservationFull.*:DynamicSimilarity.*")
+# Same Re and Ca_B set by u0, by rho or by mu_out: the same motion (four 10-step runs).
+add_test(NAME coupled_dynamic_similarity COMMAND test_coupled_conservation --gtest_filter=DynamicSimilarity.*)
+set_tests_properties(coupled_dynamic_similarity PROPERTIES LABELS verification TIMEOUT 300 FIXTURES_REQUIRED rbc_shape)
 
 # Issue 9 at full length (50 ms at rest; gamma t = 200 in shear): label reproduction.
 # One fixture per run, so a plot starts only the runs it draws. (A run that fails its bounds

@@ -157,6 +157,52 @@ TEST(CoupledRestart, ContinuesBitwiseIdentically) {
   EXPECT_THROW(run_coupled(c, sink), rbc::InputError);
 }
 
+TEST(DynamicSimilarity, SameReAndCaBGiveTheSameMotionWhicheverDimensionalParametersSetThem) {
+  // The model has two dimensionless groups besides the shape: Re = rho u0 D / mu_out and Ca_B
+  // (with mu' and k_L/k_B). Re = 0.02, Ca_B = 5 set three ways must give the same motion against
+  // gamma t, pressures scaling with mu_out * shear rate: a dimensional constant hidden anywhere
+  // (a tolerance, a step, a stabiliser) would break it. The run at Re = 0.2 shows the motion does
+  // depend on Re (Fig. 7: Re = 0.02 turns faster here), so the test can see a difference of that kind.
+  const std::vector<std::string> common{"ca_b=5", "end_gamma_t=0.4", "output_every_gamma_t=1",
+                                        "checkpoint_every_gamma_t=10"};
+  auto run = [&](const std::string& name, std::vector<std::string> set) {
+    set.insert(set.end(), common.begin(), common.end());
+    return run_case("similarity_" + name, set);
+  };
+  const auto by_wall_speed = run("u0", {"wall_speed_m_s=1e-3", "dt_max_s=4e-4"}); // shear rate 100 1/s
+  const auto by_density = run("rho", {"density_kg_m3=100"});                       // shear rate 1000 1/s
+  const auto by_viscosity = run("mu", {"mu_out_Pa_s=1e-2"});                       // shear rate 1000 1/s
+  const auto at_re02 = run("re0.2", {});
+  for (const auto* other : {&by_density, &by_viscosity}) {
+    ASSERT_EQ(other->at("gamma_t").size(), by_wall_speed.at("gamma_t").size());
+    double phi = 0, mem = 0, area = 0, pressure = 0;
+    const auto& a = by_wall_speed;
+    const auto& b = *other;
+    // transmural pressure / (mu_out * shear rate): 1e-3 * 100 for the first run.
+    const double scale_b = other == &by_density ? 1e-3 * 1000 : 1e-2 * 1000, scale_a = 1e-3 * 100;
+    for (std::size_t k = 0; k < a.at("gamma_t").size(); ++k) {
+      EXPECT_NEAR(b.at("gamma_t")[k], a.at("gamma_t")[k], 1e-12);
+      phi = std::max(phi, std::abs(b.at("phi_LA_rad")[k] - a.at("phi_LA_rad")[k]));
+      mem = std::max(mem, std::abs(b.at("phi_Mem_rad")[k] - a.at("phi_Mem_rad")[k]));
+      area = std::max(area, std::abs(b.at("area_m2")[k] / a.at("area_m2")[k] - 1));
+      pressure = std::max(pressure, std::abs(b.at("transmural_pressure_Pa")[k] / scale_b -
+                                             a.at("transmural_pressure_Pa")[k] / scale_a));
+    }
+    std::cout << (other == &by_density ? "rho = 100 kg/m^3" : "mu_out = 1e-2 Pa s")
+              << " against u0 = 1e-3 m/s: max |d phi_LA| " << phi << " rad, |d phi_Mem| " << mem
+              << " rad, relative area " << area << ", scaled transmural pressure " << pressure << "\n";
+    // Solver tolerances are relative (1e-11 GMRES, 1e-6 accepted): 1e-7 rad is far above their
+    // effect over 10 steps and far below Re's (below).
+    EXPECT_LT(phi, 1e-7);
+    EXPECT_LT(mem, 1e-7);
+    EXPECT_LT(area, 1e-9);
+    EXPECT_LT(pressure, 1e-5);
+  }
+  const double re_effect = std::abs(at_re02.at("phi_LA_rad").back() - by_wall_speed.at("phi_LA_rad").back());
+  std::cout << "Re = 0.2 against Re = 0.02 at gamma t = 0.4: |d phi_LA| " << re_effect << " rad\n";
+  EXPECT_GT(re_effect, 1e-4);
+}
+
 // ---- Issue 9 at full length (label reproduction; 20-60 min each on this machine). ----
 namespace {
 void print_drift_curve(const std::map<std::string, std::vector<double>>& c) {
