@@ -17,7 +17,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cmath>
 #include <fstream>
 #include <iomanip>

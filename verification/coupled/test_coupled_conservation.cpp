@@ -173,23 +173,28 @@ TEST(DynamicSimilarity, SameReAndCaBGiveTheSameMotionWhicheverDimensionalParamet
   const auto by_density = run("rho", {"density_kg_m3=100"});                       // shear rate 1000 1/s
   const auto by_viscosity = run("mu", {"mu_out_Pa_s=1e-2"});                       // shear rate 1000 1/s
   const auto at_re02 = run("re0.2", {});
-  for (const auto* other : {&by_density, &by_viscosity}) {
-    ASSERT_EQ(other->at("gamma_t").size(), by_wall_speed.at("gamma_t").size());
-    double phi = 0, mem = 0, area = 0, pressure = 0;
+  // Each run against the first, with its transmural pressure over mu_out * shear rate.
+  struct Variant {
+    const char* label;
+    const std::map<std::string, std::vector<double>>& runs;
+    double pressure_scale_Pa;
+  };
+  const double scale_a = 1e-3 * 100;
+  for (const Variant& v : {Variant{"rho = 100 kg/m^3", by_density, 1e-3 * 1000},
+                           Variant{"mu_out = 1e-2 Pa s", by_viscosity, 1e-2 * 1000}}) {
     const auto& a = by_wall_speed;
-    const auto& b = *other;
-    // transmural pressure / (mu_out * shear rate): 1e-3 * 100 for the first run.
-    const double scale_b = other == &by_density ? 1e-3 * 1000 : 1e-2 * 1000, scale_a = 1e-3 * 100;
+    const auto& b = v.runs;
+    ASSERT_EQ(b.at("gamma_t").size(), a.at("gamma_t").size());
+    double phi = 0, mem = 0, area = 0, pressure = 0;
     for (std::size_t k = 0; k < a.at("gamma_t").size(); ++k) {
       EXPECT_NEAR(b.at("gamma_t")[k], a.at("gamma_t")[k], 1e-12);
       phi = std::max(phi, std::abs(b.at("phi_LA_rad")[k] - a.at("phi_LA_rad")[k]));
       mem = std::max(mem, std::abs(b.at("phi_Mem_rad")[k] - a.at("phi_Mem_rad")[k]));
       area = std::max(area, std::abs(b.at("area_m2")[k] / a.at("area_m2")[k] - 1));
-      pressure = std::max(pressure, std::abs(b.at("transmural_pressure_Pa")[k] / scale_b -
+      pressure = std::max(pressure, std::abs(b.at("transmural_pressure_Pa")[k] / v.pressure_scale_Pa -
                                              a.at("transmural_pressure_Pa")[k] / scale_a));
     }
-    std::cout << (other == &by_density ? "rho = 100 kg/m^3" : "mu_out = 1e-2 Pa s")
-              << " against u0 = 1e-3 m/s: max |d phi_LA| " << phi << " rad, |d phi_Mem| " << mem
+    std::cout << v.label << " against u0 = 1e-3 m/s: max |d phi_LA| " << phi << " rad, |d phi_Mem| " << mem
               << " rad, relative area " << area << ", scaled transmural pressure " << pressure << "\n";
     // Solver tolerances are relative (1e-11 GMRES, 1e-6 accepted): 1e-7 rad is far above their
     // effect over 10 steps and far below Re's (below).

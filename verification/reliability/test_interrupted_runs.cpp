@@ -392,12 +392,13 @@ TEST_P(StopSignal, WritesCheckpointExitsWithTheSignalsStatusAndRestartsExactly) 
   // reaches a running process. Its end does not enter the case hash.
   const pid_t pid = spawn(case_args(dir, "25"), log, blocked ? sig : 0);
   std::string masks;
+  std::size_t rows_at_signal = 0;
   ASSERT_TRUE(signal_when(pid, sig, [&] {
-    const bool ready = data_rows(dir / "angles.csv") >= 10;
-    if (ready) masks = signal_masks(pid);
-    return ready;
+    rows_at_signal = data_rows(dir / "angles.csv");
+    if (rows_at_signal < 10) return false;
+    masks = signal_masks(pid);
+    return true;
   }));
-  const std::size_t rows_at_signal = data_rows(dir / "angles.csv");
   const int status = wait_for(pid, 120);
   SCOPED_TRACE("signal " + std::to_string(sig) + " sent at row " + std::to_string(rows_at_signal) +
                "; rbc-run's masks then: " + masks);
