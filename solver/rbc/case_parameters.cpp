@@ -114,8 +114,16 @@ std::vector<KeyInfo> make_table() {
                       "implicit spring stiffness: \"gauss_newton\" (the PSD Gauss-Newton parts of the stretch and "
                       "bending Hessians; leave rigid rotation free) or \"psd_full\" (PSD-projected full Hessians; "
                       "lock the rotation of stiff, stressed cells)"});
-  t.push_back(real("stabiliser_tau_over_dt", "1", &P::stabiliser_tau_over_dt, 0.0, 10.0, false,
-                   "pressure-Laplacian stabiliser tau/dt of the monolithic solve"));
+  t.push_back(real("stabiliser_tau_over_viscous_time", "1", &P::stabiliser_tau_over_viscous_time, 0.0, 1e3, false,
+                   "pressure-Laplacian stabiliser tau of the monolithic solve, C = -(tau/rho) L_p, in units of "
+                   "the viscous time of one spacing rho*d0^2/mu_out (Brezzi-Pitkaranta scaling: independent of "
+                   "the time step, so runs at equal Re and Ca_B are similar; 1 is the former tau = 0.004 dt at "
+                   "the canonical dt = 4e-5 s)"));
+  t.push_back(real("pressure_gauge_compressibility", "1", &P::pressure_gauge_compressibility, 0.0, 1e-3, false,
+                   "diagonal compressibility epsilon/mu_out on every pressure row (epsilon times mu_out). It "
+                   "keeps the lower block definite for the LDL^T factor; it must stay negligible because the "
+                   "mean pressure is not free here (the adjoint gradient of a uniform pressure is not zero): "
+                   "the former 1e-6 dt/(rho d0^2) was 2.5e-4 at Re = 0.2 and made the motion depend on Re"));
   t.push_back(real("density_source_gamma", "1", &P::density_source_gamma, 0.0, 1.0, false,
                    "density-drift source gamma*(n-n0)/(n0*dt) of the continuity row"));
   t.push_back(real("collision_distance_over_d0", "1", &P::collision_distance_over_d0, 0.0, 1.0, false,

@@ -44,7 +44,8 @@ struct CaseParameters {
   double schur_beta = 3.0;                                 ///< scale of the lumped Schur approximation
   bool area_constraint = true;
   std::string spring_hessian = "gauss_newton"; ///< implicit spring stiffness, see implicit_springs.hpp
-  double stabiliser_tau_over_dt = 0.004;
+  double stabiliser_tau_over_viscous_time = 1.0; ///< tau in units of rho d0^2 / mu_out
+  double pressure_gauge_compressibility = 1e-8;  ///< diagonal of the pressure rows, times mu_out
   double density_source_gamma = 0.02;
   double collision_distance_over_d0 = 0.8;
   double collision_restitution = 0.2;

@@ -133,7 +133,7 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   const double c_visc = viscous_.laplacian_factor();  // 2d/(lambda n0)
   const double c_grad = pressure_.gradient_factor();  // d/n0
   const double c_lap = pressure_.laplacian_factor();
-  const double tau = p_.stabiliser_tau_over_dt * dt;
+  const double tau = p_.stabiliser_tau_over_viscous_time * rho * d0 * d0 / p_.mu_out_Pa_s;
   rhs.setZero(unknowns_);
   auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };
   auto prs = [&](int i) { return pressure_index_[static_cast<std::size_t>(i)]; };
@@ -199,9 +199,14 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
       t.emplace_back(prs(j), prs(i), -a);
     }
   }
-  // Density-drift source and a small compressibility on the diagonal, which fixes the
-  // otherwise free constant in the pressure of this closed (periodic, walled) domain.
-  const double compressibility = 1e-6 * dt / (rho * d0 * d0);
+  // Density-drift source, and a compressibility on the diagonal so small that it does not act:
+  // the mean pressure of this closed domain is not a free constant, because the adjoint
+  // gradient -D^T of a uniform pressure is not zero wherever the neighbourhoods are not
+  // symmetric (membrane, walls), so the mean pressure pushes on the cell. A compressibility
+  // that is not negligible sets that mean in proportion to rho/dt: the former 1e-6 dt/(rho d0^2)
+  // (2.5e-4 mu_out^-1 at Re = 0.2, 2.5e-3 at 0.02) moved phi_LA by 0.1 rad between Re = 0.002
+  // and 0.2 over gamma_t = 4, where below 2.5e-8 the Re = 0.02 and 0.002 runs agree to 1e-3 rad.
+  const double compressibility = p_.pressure_gauge_compressibility / p_.mu_out_Pa_s;
   for (int i = 0; i < P.size(); ++i) {
     if (prs(i) < 0) continue;
     t.emplace_back(prs(i), prs(i), compressibility);
