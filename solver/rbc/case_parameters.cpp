@@ -119,11 +119,22 @@ std::vector<KeyInfo> make_table() {
                    "the viscous time of one spacing rho*d0^2/mu_out (Brezzi-Pitkaranta scaling: independent of "
                    "the time step, so runs at equal Re and Ca_B are similar; 1 is the former tau = 0.004 dt at "
                    "the canonical dt = 4e-5 s)"));
-  t.push_back(real("pressure_gauge_compressibility", "1", &P::pressure_gauge_compressibility, 0.0, 1e-3, false,
-                   "diagonal compressibility epsilon/mu_out on every pressure row (epsilon times mu_out). It "
-                   "keeps the lower block definite for the LDL^T factor; it must stay negligible because the "
-                   "mean pressure is not free here (the adjoint gradient of a uniform pressure is not zero): "
-                   "the former 1e-6 dt/(rho d0^2) was 2.5e-4 at Re = 0.2 and made the motion depend on Re"));
+  t.push_back(KeyInfo{"pressure_gradient", "-", KeyKind::text, &P::pressure_gradient, 0, 0, false,
+                      {"adjoint", "difference"}, {}, true,
+                      "pressure gradient of the momentum rows: \"adjoint\" (-D^T, the adjoint of the divergence "
+                      "rows, g (p_i + p_j) per pair: the system is symmetric, and a uniform pressure pushes on the "
+                      "membrane and the walls, so the pressure level acts on the cell: see "
+                      "pressure_gauge_compressibility) or \"difference\" (Koshizuka & Oka's g (p_j - p_i), the "
+                      "paper's MPS gradient: the level acts nowhere, but without the sum form's repulsion the inner "
+                      "fluid's number density drifts by +3-4 % under shear, beyond the verification bound; GMRES "
+                      "solves the unsymmetric system). reproduction/report/full/studies/README.md, finding 12"});
+  t.push_back(real("pressure_gauge_compressibility", "1", &P::pressure_gauge_compressibility, 0.0, 1.0, false,
+                   "diagonal compressibility epsilon on every pressure row, in units of 1/mu_out: it fixes the "
+                   "pressure level of this closed domain. With pressure_gradient = \"adjoint\" that level pushes "
+                   "on the cell and the motion depends on it (finding 12): 2.5e-4 is the former 1e-6 dt/(rho d0^2) at "
+                   "the canonical dt = 4e-5 s, the value of the archived runs at Re = 0.2 (that form made the "
+                   "motion depend on Re); 1e-8 and below, the limit in which the level is set by the discrete "
+                   "system alone, held alpha = 1 cells at Ca_B = 0.5 and 0.05 from tumbling"));
   t.push_back(real("density_source_gamma", "1", &P::density_source_gamma, 0.0, 1.0, false,
                    "density-drift source gamma*(n-n0)/(n0*dt) of the continuity row"));
   t.push_back(real("collision_distance_over_d0", "1", &P::collision_distance_over_d0, 0.0, 1.0, false,

@@ -45,7 +45,8 @@ struct CaseParameters {
   bool area_constraint = true;
   std::string spring_hessian = "gauss_newton"; ///< implicit spring stiffness, see implicit_springs.hpp
   double stabiliser_tau_over_viscous_time = 1.0; ///< tau in units of rho d0^2 / mu_out
-  double pressure_gauge_compressibility = 1e-8;  ///< diagonal of the pressure rows, times mu_out
+  std::string pressure_gradient = "adjoint";   ///< momentum rows' pressure gradient, see coupled_step.hpp
+  double pressure_gauge_compressibility = 2.5e-4;  ///< diagonal of the pressure rows, times mu_out
   double density_source_gamma = 0.02;
   double collision_distance_over_d0 = 0.8;
   double collision_restitution = 0.2;

@@ -134,6 +134,7 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   const double c_grad = pressure_.gradient_factor();  // d/n0
   const double c_lap = pressure_.laplacian_factor();
   const double tau = p_.stabiliser_tau_over_viscous_time * rho * d0 * d0 / p_.mu_out_Pa_s;
+  const bool difference_gradient = p_.pressure_gradient == "difference";
   rhs.setZero(unknowns_);
   auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };
   auto prs = [&](int i) { return pressure_index_[static_cast<std::size_t>(i)]; };
@@ -173,17 +174,22 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
     }
     const double wp = pressure_.weight(q.distance_m);
     if (wp <= 0) continue;
-    // Divergence rows D (both particles' rows hold g.(u_j - u_i)) and the adjoint gradient -D^T.
+    // Divergence rows D (both particles' rows hold g.(u_j - u_i)) and the pressure gradient of
+    // the momentum rows. The adjoint -D^T puts g (p_i + p_j) in particle i's rows; the difference
+    // form g (p_j - p_i) differs only in the sign of a particle's own pressure, and leaves out a
+    // partner without pressure (a dummy) instead of counting it at p = 0.
     const Eigen::Vector2d g = c_grad * wp / (q.distance_m * q.distance_m) * q.r_ij_m;
     for (int row_particle : {i, j}) {
       const int row = prs(row_particle);
       if (row < 0) continue;
+      const int partner = row_particle == i ? j : i;
       for (int c = 0; c < 2; ++c) {
         for (auto [particle, sign] : {std::pair{j, 1.0}, std::pair{i, -1.0}}) {
           const double coeff = sign * g(c);
           if (vel(particle) >= 0) {
             t.emplace_back(row, vel(particle) + c, coeff);
-            t.emplace_back(vel(particle) + c, row, -coeff);
+            if (!difference_gradient || particle != row_particle) t.emplace_back(vel(particle) + c, row, -coeff);
+            else if (prs(partner) >= 0) t.emplace_back(vel(particle) + c, row, coeff);
           } else {
             rhs(row) -= coeff * P.velocity_m_s(c, particle);
           }
@@ -199,13 +205,12 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
       t.emplace_back(prs(j), prs(i), -a);
     }
   }
-  // Density-drift source, and a compressibility on the diagonal so small that it does not act:
-  // the mean pressure of this closed domain is not a free constant, because the adjoint
-  // gradient -D^T of a uniform pressure is not zero wherever the neighbourhoods are not
-  // symmetric (membrane, walls), so the mean pressure pushes on the cell. A compressibility
-  // that is not negligible sets that mean in proportion to rho/dt: the former 1e-6 dt/(rho d0^2)
-  // (2.5e-4 mu_out^-1 at Re = 0.2, 2.5e-3 at 0.02) moved phi_LA by 0.1 rad between Re = 0.002
-  // and 0.2 over gamma_t = 4, where below 2.5e-8 the Re = 0.02 and 0.002 runs agree to 1e-3 rad.
+  // Density-drift source, and a compressibility on the diagonal that fixes the pressure level.
+  // With the difference gradient the level is felt nowhere. With the adjoint one it is: -D^T of a
+  // uniform pressure is not zero wherever the neighbourhoods are not symmetric (membrane, walls),
+  // so the level pushes on the cell. It is therefore given in viscous units: the former
+  // 1e-6 dt/(rho d0^2) (2.5e-4 mu_out^-1 at Re = 0.2, 2.5e-3 at 0.02) moved phi_LA by 0.05 rad
+  // between Re = 0.02 and 0.2 over gamma_t = 4 (now 0.003 rad).
   const double compressibility = p_.pressure_gauge_compressibility / p_.mu_out_Pa_s;
   for (int i = 0; i < P.size(); ++i) {
     if (prs(i) < 0) continue;
@@ -237,76 +242,80 @@ constexpr double max_relative_residual = 1e-6;
 /// residual, and with a stale preconditioner the true one can stay far larger (1.2e-6 near rest,
 /// theta0 = 0, k_B = 2e-9 N), hence the second check.
 template <typename Kept>
-bool gmres_converged(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, const Kept* kept,
+bool gmres_converged(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Kept* kept,
                      int max_iterations, Eigen::VectorXd& x, StepDiagnostics& d) {
   Eigen::GMRES<Eigen::SparseMatrix<double>, KeptPreconditioner<Kept>> gmres;
   gmres.preconditioner().kept = kept;
   gmres.setTolerance(1e-11);
   gmres.setMaxIterations(max_iterations);
   gmres.set_restart(max_iterations);
-  gmres.compute(sym);
+  gmres.compute(flipped);
   x = gmres.solve(b);
   d.iterations += static_cast<int>(gmres.iterations());
-  return gmres.info() == Eigen::Success && x.allFinite() && (sym * x - b).norm() < max_relative_residual * b.norm();
+  return gmres.info() == Eigen::Success && x.allFinite() && (flipped * x - b).norm() < max_relative_residual * b.norm();
 }
 } // namespace
 
 void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
                         StepDiagnostics& d, long step) {
-  // The constraint rows are negated, so the system is symmetric and quasi-definite (A SPD, the
-  // negated stabiliser + compressibility block negative definite, the area row with a tiny
-  // negative diagonal). Both routes keep their factors for `refactor_every_steps` steps, because
+  // The constraint rows are negated: with the adjoint gradient the system is then symmetric and
+  // quasi-definite (A SPD, the negated stabiliser + compressibility block negative definite, the
+  // area row with a tiny negative diagonal); the difference gradient changes only the diagonal
+  // blocks' coupling of each particle to its own pressure. Both routes keep their factors for `refactor_every_steps` steps, because
   // factorising is the expensive part and the particles move little per step; refactoring on
   // fixed step numbers keeps a restart bitwise identical.
   const auto t0 = std::chrono::steady_clock::now();
   Eigen::VectorXd flip = Eigen::VectorXd::Ones(unknowns_);
   flip.tail(unknowns_ - velocity_rows_).setConstant(-1.0);
-  const Eigen::SparseMatrix<double> sym = flip.asDiagonal() * m;
+  const Eigen::SparseMatrix<double> flipped = flip.asDiagonal() * m;
   const Eigen::VectorXd b = flip.cwiseProduct(rhs);
   const bool refactor_step = step % p_.refactor_every_steps == 0;
   // The block route falls back to the LDL^T one if even a fresh block factor does not converge.
-  const bool solved = p_.coupled_preconditioner == "block_triangular" && solve_block_triangular(sym, b, x, d, refactor_step);
-  if (!solved) solve_ldlt(sym, b, x, d, refactor_step);
-  d.residual = (sym * x - b).norm() / std::max(b.norm(), 1e-300);
+  const bool solved = p_.coupled_preconditioner == "block_triangular" && solve_block_triangular(flipped, b, x, d, refactor_step);
+  if (!solved) solve_ldlt(flipped, b, x, d, refactor_step);
+  d.residual = (flipped * x - b).norm() / std::max(b.norm(), 1e-300);
   ensure_numerics(x.allFinite() && d.residual < max_relative_residual, "coupled solve: relative residual ", d.residual);
   d.solve_ms = ms_since(t0);
 }
 
-bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b,
+bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
                                          Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step) {
   // GMRES with the block-triangular preconditioner of block_preconditioner.hpp: ~22 iterations
   // with a fresh factor, rising by ~2.7 per step of its age (canonical case, beta = 3); a
   // refactorisation (velocity block + Schur approximation) costs ~60 ms, a tenth of the LDL^T's.
   constexpr int max_iterations = 150;
   if (block_ && block_->rows() == unknowns_ && !refactor_step &&
-      gmres_converged(sym, b, block_.get(), max_iterations, x, d))
+      gmres_converged(flipped, b, block_.get(), max_iterations, x, d))
     return true;
   if (!block_) block_ = std::make_unique<BlockTriangularPreconditioner>();
-  block_->compute(sym, velocity_rows_, p_.schur_beta);
+  block_->compute(flipped, velocity_rows_, p_.schur_beta);
   ++d.factorisations;
-  return gmres_converged(sym, b, block_.get(), max_iterations, x, d);
+  return gmres_converged(flipped, b, block_.get(), max_iterations, x, d);
 }
 
-void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                              StepDiagnostics& d, bool refactor_step) {
   // Sparse LDL^T without pivoting: a quasi-definite matrix has one for every symmetric ordering
   // (Vanderbei, SIAM J. Optim. 5:100, 1995). Between refactorisations GMRES solves the current
   // system with the kept factor as preconditioner (~18 iterations), and refactors if it fails.
   if (factor_ && factor_->rows() == unknowns_ && !refactor_step &&
-      gmres_converged(sym, b, factor_.get(), 40, x, d))
+      gmres_converged(flipped, b, factor_.get(), 40, x, d))
     return;
   factor_ = std::make_unique<Factor>();
   // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
   // each phase, so a failed ordering is an error message, not a null dereference.
-  factor_->analyzePattern(sym);
+  factor_->analyzePattern(flipped);
   ensure_numerics(factor_->cholmod().status == CHOLMOD_OK, "coupled solve: CHOLMOD analysis failed (status ",
                   factor_->cholmod().status, ") at ", unknowns_, " unknowns");
-  factor_->factorize(sym);
+  factor_->factorize(flipped);
   ensure_numerics(factor_->cholmod().status == CHOLMOD_OK && factor_->info() == Eigen::Success,
                   "coupled solve: sparse LDL^T factorisation failed (CHOLMOD status ", factor_->cholmod().status,
                   ") at ", unknowns_, " unknowns");
-  x = factor_->solve(b);
   ++d.factorisations;
+  // With the difference gradient the matrix is not symmetric and the factor (of its lower
+  // triangle: the adjoint system) only preconditions it.
+  if (p_.pressure_gradient == "adjoint") x = factor_->solve(b);
+  else gmres_converged(flipped, b, factor_.get(), 150, x, d);
 }
 
 int CoupledStep::apply_collisions(CoupledState& s) const {
@@ -432,7 +441,7 @@ PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
   return r;
 }
 
-Eigen::SparseMatrix<double> CoupledStep::symmetric_system(CoupledState& s, double dt) {
+Eigen::SparseMatrix<double> CoupledStep::flipped_system(CoupledState& s, double dt) {
   StepDiagnostics d;
   find_neighbours(s);
   compute_number_density(s, d);

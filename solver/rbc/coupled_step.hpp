@@ -5,11 +5,14 @@
 // density-based MPS projection at a flow-limited step is too weak against the membrane's
 // elastic stress (see /work/shared/notes/mps-reference.md, last section, and issue 9):
 //
-//   [ A    -D^T   -a ] [u]   [b]      A = rho/dt I - L_mu + (dt/d0^2) H   (viscous Laplacian with
-//   [ D     C      0 ] [p] = [s]          pairwise harmonic-mean viscosity, PSD spring Hessian H)
-//   [ a^T   0      0 ] [P]   [g]      D = MPS divergence, -D^T its adjoint gradient
-//                                     C = -(tau/rho) L_p (stabiliser), s = gamma (n - n0)/(n0 dt)
-//                                     a = grad(enclosed area)/d0^2, g = a.(A0 - A)/dt-row
+//   [ A    G     -a ] [u]   [b]      A = rho/dt I - L_mu + (dt/d0^2) H   (viscous Laplacian with
+//   [ D    C      0 ] [p] = [s]          pairwise harmonic-mean viscosity, PSD spring Hessian H)
+//   [ a^T  0      0 ] [P]   [g]      D = MPS divergence, G = MPS pressure gradient (Koshizuka &
+//                                        Oka's difference form, or -D^T: `pressure_gradient`)
+//                                    C = -(tau/rho) L_p (stabiliser, tau in units of rho d0^2/mu_out)
+//                                        + a small compressibility that fixes the pressure level,
+//                                    s = gamma (n - n0)/(n0 dt)
+//                                    a = grad(enclosed area)/d0^2, g = a.(A0 - A)/dt-row
 //
 // P, the area row's multiplier, is a uniform transmural pressure on the membrane [Pa]. After
 // the solve: a collision model (pairs closer than c d0 lose part of their approach velocity),
@@ -85,9 +88,9 @@ public:
 
   [[nodiscard]] int unknowns() const { return unknowns_; }
 
-  /// The symmetric (constraint rows negated) coupled matrix of the current state, for solver
-  /// experiments and tests.
-  Eigen::SparseMatrix<double> symmetric_system(CoupledState& s, double dt);
+  /// The coupled matrix of the current state with its constraint rows negated (symmetric with
+  /// pressure_gradient = "adjoint"), for solver experiments and tests.
+  Eigen::SparseMatrix<double> flipped_system(CoupledState& s, double dt);
 
 private:
   void find_neighbours(const CoupledState& s);

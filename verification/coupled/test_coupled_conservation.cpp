@@ -162,7 +162,7 @@ TEST(DynamicSimilarity, SameReAndCaBGiveTheSameMotionWhicheverDimensionalParamet
   // (with mu' and k_L/k_B). Re = 0.02, Ca_B = 5 set three ways must give the same motion against
   // gamma t, pressures scaling with mu_out * shear rate: a dimensional constant hidden anywhere
   // (a tolerance, a step, a stabiliser) would break it. The run at Re = 0.2 shows the motion does
-  // depend on Re (Fig. 7: Re = 0.02 turns faster here), so the test can see a difference of that kind.
+  // depend on Re, so the test can see a difference of that kind.
   const std::vector<std::string> common{"ca_b=5", "end_gamma_t=0.4", "output_every_gamma_t=1",
                                         "checkpoint_every_gamma_t=10"};
   auto run = [&](const std::string& name, std::vector<std::string> set) {
@@ -206,6 +206,31 @@ TEST(DynamicSimilarity, SameReAndCaBGiveTheSameMotionWhicheverDimensionalParamet
   const double re_effect = std::abs(at_re02.at("phi_LA_rad").back() - by_wall_speed.at("phi_LA_rad").back());
   std::cout << "Re = 0.2 against Re = 0.02 at gamma t = 0.4: |d phi_LA| " << re_effect << " rad\n";
   EXPECT_GT(re_effect, 1e-4);
+}
+
+TEST(DynamicSimilarity, MotionConvergesToTheStokesLimitAtFirstOrderInRe) {
+  // At Re << 1 the motion against gamma t must approach the Stokes limit with an O(Re) inertial
+  // correction: Re = 0.2, 0.02, 0.002 (rho = 1000, 100, 10 kg/m^3) differ by d1 and d2 ~ d1/10.
+  // Until the pressure gauge compressibility and the stabiliser were given in viscous units
+  // (finding 12 of reproduction/report/full/studies/README.md) both scaled with rho/dt, and the
+  // motion did not converge: phi_LA at gamma t = 4 was -0.173, -0.222, -0.269 rad (d2/d1 ~ 1).
+  const std::vector<std::string> common{"ca_b=5", "end_gamma_t=0.4", "output_every_gamma_t=1",
+                                        "checkpoint_every_gamma_t=10"};
+  auto phi_la_at_end = [&](const std::string& rho) {
+    std::vector<std::string> set{"density_kg_m3=" + rho};
+    set.insert(set.end(), common.begin(), common.end());
+    return run_case("stokes_limit_rho" + rho, set).at("phi_LA_rad").back();
+  };
+  const double re02 = phi_la_at_end("1000"), re002 = phi_la_at_end("100"), re0002 = phi_la_at_end("10");
+  const double d1 = std::abs(re002 - re02), d2 = std::abs(re0002 - re002);
+  std::cout << "phi_LA at gamma t = 0.4: Re 0.2 " << re02 << ", Re 0.02 " << re002 << ", Re 0.002 " << re0002
+            << " rad; d1 = " << d1 << ", d2 = " << d2 << ", d2/d1 = " << d2 / d1 << "\n";
+  // Measured 2026-12-18: d1 = 1.41e-3 rad, d2/d1 = 0.096. First order in Re gives 0.1; the
+  // band admits a second-order part and no more.
+  EXPECT_GT(d1, 1e-5); // Re is felt at all
+  EXPECT_LT(d1, 5e-3);
+  EXPECT_GT(d2 / d1, 0.05);
+  EXPECT_LT(d2 / d1, 0.2);
 }
 
 // ---- Issue 9 at full length (label reproduction; 20-60 min each on this machine). ----

@@ -1,6 +1,7 @@
-// The block-triangular preconditioner of the coupled solve (block_preconditioner.hpp): its
-// solve() inverts P = [A B^T; 0 -S^] exactly, GMRES with it reaches the direct solution of a
-// real coupled system, and bad input is an error, not a crash.
+// The coupled system's matrix and its block-triangular preconditioner (block_preconditioner.hpp):
+// the two pressure gradients act on a uniform pressure as documented, the preconditioner's
+// solve() inverts P = [A B^T; 0 -S^] exactly, GMRES with it reaches the direct solution of a real
+// coupled system, and bad input is an error, not a crash.
 #include "solver/common/error.hpp"
 #include "solver/membrane/polygon.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
@@ -15,6 +16,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 using namespace rbc::coupled;
 using Sparse = Eigen::SparseMatrix<double>;
@@ -22,8 +24,7 @@ using Sparse = Eigen::SparseMatrix<double>;
 namespace {
 /// The flipped coupled matrix of a 3.8 x 1.3 um ellipse in the canonical case after packing,
 /// and its number of velocity rows.
-std::pair<Sparse, int> coupled_system() {
-  CaseParameters p;
+std::pair<Sparse, int> coupled_system(const CaseParameters& p = {}) {
   const Channel c = make_channel(p);
   Eigen::Matrix2Xd r(2, 48);
   for (int k = 0; k < 48; ++k) {
@@ -35,7 +36,7 @@ std::pair<Sparse, int> coupled_system() {
   CoupledState s = place_cell(p, c, shape, rep);
   CoupledStep step(p, c, make_membrane_model(p, shape));
   step.pack(s, 50);
-  Sparse m = step.symmetric_system(s, step.time_step(s));
+  Sparse m = step.flipped_system(s, step.time_step(s));
   int velocity_rows = 0;
   for (int i = 0; i < s.particles.size(); ++i) {
     const auto t = s.particles.type[static_cast<std::size_t>(i)];
@@ -43,7 +44,29 @@ std::pair<Sparse, int> coupled_system() {
   }
   return {m, velocity_rows};
 }
+
+/// The momentum rows' force from a uniform pressure of 1 Pa (the gradient block times ones, the
+/// area multiplier's column left out), largest over the rows, relative to the largest row of |G|.
+double uniform_pressure_force(const std::string& gradient) {
+  CaseParameters p;
+  p.pressure_gradient = gradient;
+  const auto [m, nv] = coupled_system(p);
+  const Eigen::Index np = m.rows() - nv - 1; // the last unknown is the area multiplier
+  const Sparse g = m.block(0, nv, nv, np);
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(np);
+  return (g * ones).cwiseAbs().maxCoeff() / (g.cwiseAbs() * ones).maxCoeff();
+}
 } // namespace
+
+TEST(CoupledSystem, OnlyTheAdjointGradientFeelsAUniformPressure) {
+  // Koshizuka & Oka's difference form g (p_j - p_i) cancels a uniform pressure in every row;
+  // the adjoint -D^T, g (p_i + p_j), does not where a neighbourhood is lopsided (membrane,
+  // walls). That is why the pressure level matters with the adjoint (studies finding 12).
+  const double difference = uniform_pressure_force("difference"), adjoint = uniform_pressure_force("adjoint");
+  std::printf("largest |G 1| / largest |G| 1: difference %.2e, adjoint %.2e\n", difference, adjoint);
+  EXPECT_LT(difference, 1e-12);
+  EXPECT_GT(adjoint, 0.1);
+}
 
 TEST(BlockTriangularPreconditioner, SolveInvertsTheBlockTriangle) {
   const auto [m, nv] = coupled_system();
@@ -64,25 +87,31 @@ TEST(BlockTriangularPreconditioner, SolveInvertsTheBlockTriangle) {
 }
 
 TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
-  const auto [m, nv] = coupled_system();
-  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.rows(), 0.0, 5.0).array().cos();
-  Eigen::SparseLU<Sparse> lu(m);
-  ASSERT_EQ(lu.info(), Eigen::Success);
-  const Eigen::VectorXd direct = lu.solve(b);
-  BlockTriangularPreconditioner pre;
-  pre.compute(m, nv, 3.0);
-  Eigen::GMRES<Sparse, KeptPreconditioner<BlockTriangularPreconditioner>> gmres;
-  gmres.preconditioner().kept = &pre;
-  gmres.setTolerance(1e-11);
-  gmres.setMaxIterations(150);
-  gmres.set_restart(150);
-  gmres.compute(m);
-  const Eigen::VectorXd x = gmres.solve(b);
-  ASSERT_EQ(gmres.info(), Eigen::Success);
-  std::printf("block-triangular GMRES: %ld iterations, |x - x_direct|/|x_direct| = %.2e\n",
-              static_cast<long>(gmres.iterations()), (x - direct).norm() / direct.norm());
-  EXPECT_LT(gmres.iterations(), 40); // 22 with a fresh factor on the biconcave cell (BENCHMARKS.md)
-  EXPECT_LT((x - direct).norm(), 1e-8 * direct.norm());
+  // Both pressure gradients: the difference form's system is not symmetric, which GMRES and the
+  // block-upper-triangular P (built from the matrix's own blocks) do not need.
+  for (const std::string gradient : {"adjoint", "difference"}) {
+    CaseParameters p;
+    p.pressure_gradient = gradient;
+    const auto [m, nv] = coupled_system(p);
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.rows(), 0.0, 5.0).array().cos();
+    Eigen::SparseLU<Sparse> lu(m);
+    ASSERT_EQ(lu.info(), Eigen::Success);
+    const Eigen::VectorXd direct = lu.solve(b);
+    BlockTriangularPreconditioner pre;
+    pre.compute(m, nv, 3.0);
+    Eigen::GMRES<Sparse, KeptPreconditioner<BlockTriangularPreconditioner>> gmres;
+    gmres.preconditioner().kept = &pre;
+    gmres.setTolerance(1e-11);
+    gmres.setMaxIterations(150);
+    gmres.set_restart(150);
+    gmres.compute(m);
+    const Eigen::VectorXd x = gmres.solve(b);
+    ASSERT_EQ(gmres.info(), Eigen::Success) << gradient;
+    std::printf("block-triangular GMRES, %s gradient: %ld iterations, |x - x_direct|/|x_direct| = %.2e\n",
+                gradient.c_str(), static_cast<long>(gmres.iterations()), (x - direct).norm() / direct.norm());
+    EXPECT_LT(gmres.iterations(), 40) << gradient; // 22 with a fresh factor on the biconcave cell (BENCHMARKS.md)
+    EXPECT_LT((x - direct).norm(), 1e-8 * direct.norm()) << gradient;
+  }
 }
 
 TEST(BlockTriangularPreconditioner, RefusesAVelocityBlockThatDoesNotFit) {
