@@ -16,3 +16,5 @@ add_test(NAME report_la_spectrum COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(report_la_spectrum PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME report_window_metrics COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_window_metrics.py)
 set_tests_properties(report_window_metrics PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME report_make_report COMMAND ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_make_report.py)
+set_tests_properties(report_make_report PROPERTIES LABELS unit TIMEOUT 60)

@@ -15,6 +15,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "figures"))
@@ -37,6 +38,30 @@ def fmt(v):
     return str(v)
 
 
+def effective_case(run):
+    """The keys of a run's effective case file (rbc-run's case.toml), {} if it has none."""
+    path = os.path.join(run, "case.toml")
+    if not os.path.isfile(path):
+        return {}
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+def case_file_changes(study, reference, already):
+    """Keys whose value in the study run's effective case file differs from the reference run's,
+    other than those in `already` (its --set list): a binary with other defaults changes a run
+    without any --set. A key the reference's case file lacks (an older binary) is marked so."""
+    out = []
+    for k, v in sorted(study.items()):
+        if k in already:
+            continue
+        if k not in reference:
+            out.append("%s = %s (not in the tier run's case.toml)" % (k, fmt(v)))
+        elif reference[k] != v:
+            out.append("%s = %s" % (k, fmt(v)))
+    return out
+
+
 def study_section(a, m):
     """Numerical-study runs (ROOT/TIER/studies/NAME: a manifest case with --set overrides, run by
     run_case.py --out), with what they change and their window metrics; [] if there are none."""
@@ -55,8 +80,12 @@ def study_section(a, m):
         tier_meta = rc.read_json(os.path.join(tier_run, "repro_case.json"))
         if tier_meta is not None:  # the reference: the tier's own run of the case
             runs = [("*tier run*", tier_run, tier_meta)] + runs
+        tier_case = effective_case(tier_run)
         for name, run, meta in runs:
-            changed = ", ".join("%s = %s" % (k, fmt(v)) for k, v in sorted(meta["set"].items()) if base.get(k) != v)
+            changed = ["%s = %s" % (k, fmt(v)) for k, v in sorted(meta["set"].items()) if base.get(k) != v]
+            if run != tier_run and tier_case:
+                changed += case_file_changes(effective_case(run), tier_case, meta["set"])
+            changed = ", ".join(changed)
             try:
                 phi, std, period, _ = window_metrics(os.path.join(run, "angles.csv"), *STUDY_WINDOW)
                 metrics = "%.4f | %.4f | %.2f" % (phi, std, period)
@@ -69,6 +98,8 @@ def study_section(a, m):
             "Runs of a tier case with numerical settings changed (`%s`), to see how far the discretisation "
             "moves the results. Window metrics by `reproduction/report/window_metrics.py` over γ̇t %g–%g: "
             "Φ_LA/π mean (paper frame) and its standard deviation, and γ̇T_Mem from the mean rate of φ_Mem. "
+            "'changed' lists the --set values and every other key whose value in the run's effective case.toml "
+            "differs from the tier run's (a binary with other defaults). "
             "The first row of each case is the tier's own run of it (its whole run is in the figure tables above)."
             % (os.path.relpath(folder, a.root), STUDY_WINDOW[0], STUDY_WINDOW[1]), "",
             "| study run | case | changed from the tier | Φ_LA/π | std/π | γ̇T_Mem | motion (rbc-analyze) | wall time s |",
