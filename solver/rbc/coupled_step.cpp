@@ -260,10 +260,11 @@ void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& r
                         StepDiagnostics& d, long step) {
   // The constraint rows are negated: with the adjoint gradient the system is then symmetric and
   // quasi-definite (A SPD, the negated stabiliser + compressibility block negative definite, the
-  // area row with a tiny negative diagonal); the difference gradient changes only the diagonal
-  // blocks' coupling of each particle to its own pressure. Both routes keep their factors for `refactor_every_steps` steps, because
-  // factorising is the expensive part and the particles move little per step; refactoring on
-  // fixed step numbers keeps a restart bitwise identical.
+  // area row with a tiny negative diagonal). The difference gradient flips the sign of the entries
+  // that couple a particle's velocity to its own pressure, so its system is not symmetric. Both
+  // routes keep their factors for `refactor_every_steps` steps, because factorising is the
+  // expensive part and the particles move little per step; refactoring on fixed step numbers keeps
+  // a restart bitwise identical.
   const auto t0 = std::chrono::steady_clock::now();
   Eigen::VectorXd flip = Eigen::VectorXd::Ones(unknowns_);
   flip.tail(unknowns_ - velocity_rows_).setConstant(-1.0);
