@@ -126,6 +126,24 @@ Eigen::Matrix2Xd CoupledStep::membrane_forces(const CoupledState& s, std::vector
   return -gradient; // Eq. (3): F_i = -dW/dr_i
 }
 
+std::vector<int> CoupledStep::pressure_reference_particles(const CoupledState& s) const {
+  const auto& P = s.particles;
+  std::vector<int> reference(static_cast<std::size_t>(P.size()));
+  for (int i = 0; i < P.size(); ++i) reference[static_cast<std::size_t>(i)] = i;
+  if (p_.pressure_gradient != "difference_min") return reference;
+  auto has_pressure = [&](int i) { return pressure_index_[static_cast<std::size_t>(i)] >= 0; };
+  for (const auto& q : pairs_) {
+    if (pressure_.weight(q.distance_m) <= 0 || P.phase[static_cast<std::size_t>(q.i)] != P.phase[static_cast<std::size_t>(q.j)] ||
+        !has_pressure(q.i) || !has_pressure(q.j))
+      continue;
+    for (auto [a, b] : {std::pair{q.i, q.j}, std::pair{q.j, q.i}}) {
+      int& r = reference[static_cast<std::size_t>(a)];
+      if (P.pressure_Pa(b) < P.pressure_Pa(r)) r = b;
+    }
+  }
+  return reference;
+}
+
 void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force, std::vector<Triplet>& t,
                            Eigen::VectorXd& rhs, double dt) const {
   const auto& P = s.particles;
@@ -134,10 +152,16 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   const double c_grad = pressure_.gradient_factor();  // d/n0
   const double c_lap = pressure_.laplacian_factor();
   const double tau = p_.stabiliser_tau_over_viscous_time * rho * d0 * d0 / p_.mu_out_Pa_s;
-  const bool difference_gradient = p_.pressure_gradient == "difference";
+  const bool difference_gradient = p_.pressure_gradient != "adjoint";
   rhs.setZero(unknowns_);
   auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };
   auto prs = [&](int i) { return pressure_index_[static_cast<std::size_t>(i)]; };
+  // Whose pressure a particle's gradient is taken against: its own (difference form), or for
+  // "difference_min" Koshizuka & Oka's p^_i = min_j p_j (Nucl. Sci. Eng. 123:421, 1996, Eq. 13),
+  // here over the particle and its same-phase neighbours, chosen by the last step's pressures
+  // and then taken implicitly: g (p_j - p_m(i)) pushes i away from every neighbour with a higher
+  // pressure, a short-range repulsion that, like the difference form, no uniform pressure feels.
+  const std::vector<int> reference = pressure_reference_particles(s);
 
   // Inertia and the spring force (Eq. 4: h F_i / m_i with m_i = h rho d0^2).
   for (int i = 0; i < P.size(); ++i) {
@@ -189,7 +213,8 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
           if (vel(particle) >= 0) {
             t.emplace_back(row, vel(particle) + c, coeff);
             if (!difference_gradient || particle != row_particle) t.emplace_back(vel(particle) + c, row, -coeff);
-            else if (prs(partner) >= 0) t.emplace_back(vel(particle) + c, row, coeff);
+            else if (prs(partner) >= 0)
+              t.emplace_back(vel(particle) + c, prs(reference[static_cast<std::size_t>(particle)]), coeff);
           } else {
             rhs(row) -= coeff * P.velocity_m_s(c, particle);
           }

@@ -97,6 +97,9 @@ private:
   void compute_number_density(CoupledState& s, StepDiagnostics& d) const;
   Eigen::Matrix2Xd membrane_forces(const CoupledState& s, std::vector<Eigen::Triplet<double>>& hessian,
                                    double dt) const;
+  /// Per particle, the particle whose pressure its momentum rows' gradient is taken against
+  /// (itself unless pressure_gradient = "difference_min").
+  [[nodiscard]] std::vector<int> pressure_reference_particles(const CoupledState& s) const;
   void assemble(const CoupledState& s, const Eigen::Matrix2Xd& force, std::vector<Eigen::Triplet<double>>& t,
                 Eigen::VectorXd& rhs, double dt) const;
   void solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,

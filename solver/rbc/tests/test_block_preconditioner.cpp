@@ -23,8 +23,10 @@ using Sparse = Eigen::SparseMatrix<double>;
 
 namespace {
 /// The flipped coupled matrix of a 3.8 x 1.3 um ellipse in the canonical case after packing,
-/// and its number of velocity rows.
-std::pair<Sparse, int> coupled_system(const CaseParameters& p = {}) {
+/// and its number of velocity rows; `last_pressure_Pa_per_m`, if not zero, gives the particles a
+/// last-step pressure growing along it (what "difference_min" chooses its references by).
+std::pair<Sparse, int> coupled_system(const CaseParameters& p = {},
+                                      const Eigen::Vector2d& last_pressure_Pa_per_m = Eigen::Vector2d::Zero()) {
   const Channel c = make_channel(p);
   Eigen::Matrix2Xd r(2, 48);
   for (int k = 0; k < 48; ++k) {
@@ -36,6 +38,7 @@ std::pair<Sparse, int> coupled_system(const CaseParameters& p = {}) {
   CoupledState s = place_cell(p, c, shape, rep);
   CoupledStep step(p, c, make_membrane_model(p, shape));
   step.pack(s, 50);
+  s.particles.pressure_Pa = s.particles.position_m.transpose() * last_pressure_Pa_per_m;
   Sparse m = step.flipped_system(s, step.time_step(s));
   int velocity_rows = 0;
   for (int i = 0; i < s.particles.size(); ++i) {
@@ -50,7 +53,7 @@ std::pair<Sparse, int> coupled_system(const CaseParameters& p = {}) {
 double uniform_pressure_force(const std::string& gradient) {
   CaseParameters p;
   p.pressure_gradient = gradient;
-  const auto [m, nv] = coupled_system(p);
+  const auto [m, nv] = coupled_system(p, Eigen::Vector2d(1e6, 3e5)); // 1 Pa/um, as a cell's Laplace jump over its size
   const Eigen::Index np = m.rows() - nv - 1; // the last unknown is the area multiplier
   const Sparse g = m.block(0, nv, nv, np);
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(np);
@@ -63,9 +66,31 @@ TEST(CoupledSystem, OnlyTheAdjointGradientFeelsAUniformPressure) {
   // the adjoint -D^T, g (p_i + p_j), does not where a neighbourhood is lopsided (membrane,
   // walls). That is why the pressure level matters with the adjoint (studies finding 12).
   const double difference = uniform_pressure_force("difference"), adjoint = uniform_pressure_force("adjoint");
-  std::printf("largest |G 1| / largest |G| 1: difference %.2e, adjoint %.2e\n", difference, adjoint);
+  const double lowest = uniform_pressure_force("difference_min");
+  std::printf("largest |G 1| / largest |G| 1: difference %.2e, difference_min %.2e, adjoint %.2e\n", difference,
+              lowest, adjoint);
   EXPECT_LT(difference, 1e-12);
+  EXPECT_LT(lowest, 1e-12);
   EXPECT_GT(adjoint, 0.1);
+}
+
+TEST(CoupledSystem, DifferenceMinTakesEachGradientAgainstTheLowestNeighbour) {
+  // With a pressure that grew along x at the last step, "difference_min" moves each fluid
+  // particle's own-pressure entries to the column of its lowest same-phase neighbour (Koshizuka
+  // & Oka's p^_i), so its gradient block differs from the difference form's, and only there:
+  // the divergence rows and the velocity block are the same.
+  CaseParameters p;
+  p.pressure_gradient = "difference";
+  const Eigen::Vector2d slope(1e6, 0.0);
+  const auto [plain, nv] = coupled_system(p, slope);
+  p.pressure_gradient = "difference_min";
+  const auto [lowest, nv_min] = coupled_system(p, slope);
+  ASSERT_EQ(nv, nv_min);
+  const Eigen::Index np = plain.rows() - nv;
+  EXPECT_EQ((Sparse(plain.topLeftCorner(nv, nv)) - Sparse(lowest.topLeftCorner(nv, nv))).norm(), 0.0);
+  EXPECT_EQ((Sparse(plain.bottomRows(np)) - Sparse(lowest.bottomRows(np))).norm(), 0.0);
+  const Sparse g_plain = plain.topRightCorner(nv, np), g_min = lowest.topRightCorner(nv, np);
+  EXPECT_GT((g_plain - g_min).norm(), 0.1 * g_plain.norm());
 }
 
 TEST(BlockTriangularPreconditioner, SolveInvertsTheBlockTriangle) {
