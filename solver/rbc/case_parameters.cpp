@@ -129,15 +129,18 @@ std::vector<KeyInfo> make_table() {
                       "fluid's number density drifts by +3-4 % under shear, beyond the verification bound; GMRES "
                       "solves the unsymmetric system) or \"difference_min\" (Koshizuka & Oka's g (p_j - p^_i), p^_i the "
                       "lowest pressure among the particle and its same-phase neighbours at the last step: the "
-                      "difference form with a short-range repulsion). reproduction/report/full/studies/README.md, "
-                      "findings 12 and 13"});
+                      "difference form with a short-range repulsion, which still leaves the inner fluid +2 % "
+                      "compressed). reproduction/report/full/studies/README.md, findings 12 and 13"});
   t.push_back(real("pressure_gauge_compressibility", "1", &P::pressure_gauge_compressibility, 0.0, 1.0, false,
                    "diagonal compressibility epsilon on every pressure row, in units of 1/mu_out: it fixes the "
                    "pressure level of this closed domain. With pressure_gradient = \"adjoint\" that level pushes "
                    "on the cell and the motion depends on it (finding 12): 2.5e-4 is the former 1e-6 dt/(rho d0^2) at "
                    "the canonical dt = 4e-5 s, the value of the archived runs at Re = 0.2 (that form made the "
                    "motion depend on Re); 1e-8 and below, the limit in which the level is set by the discrete "
-                   "system alone, held alpha = 1 cells at Ca_B = 0.5 and 0.05 from tumbling"));
+                   "system alone, held alpha = 1 cells at Ca_B = 0.5 and 0.05 from tumbling. The default's level is "
+                   "~8.5 Pa; 0.025 with shifting_beta = 0.3 keeps it below 1 Pa and gives the paper's uniform "
+                   "inclination and its tumbling at Ca_B = 0.95, with a shorter membrane period, but not the inner "
+                   "density bound while the cell tumbles (finding 13)"));
   t.push_back(real("density_source_gamma", "1", &P::density_source_gamma, 0.0, 1.0, false,
                    "density-drift source gamma*(n-n0)/(n0*dt) of the continuity row"));
   t.push_back(real("collision_distance_over_d0", "1", &P::collision_distance_over_d0, 0.0, 1.0, false,
