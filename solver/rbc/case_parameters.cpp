@@ -127,7 +127,7 @@ std::vector<KeyInfo> make_table() {
                       "pressure_gauge_compressibility) or \"difference\" (Koshizuka & Oka's g (p_j - p_i), the "
                       "paper's MPS gradient: the level acts nowhere, but without the sum form's repulsion the inner "
                       "fluid's number density drifts by +3-4 % under shear, beyond the verification bound; GMRES "
-                      "solves the unsymmetric system) or \"difference_min\" (Koshizuka & Oka's g (p_j - p^_i), p^_i the "
+                      "solves the unsymmetric system) or \"difference_min\" (Koshizuka, Nobe & Oka's g (p_j - p^_i), p^_i the "
                       "lowest pressure among the particle and its same-phase neighbours at the last step: the "
                       "difference form with a short-range repulsion, which still leaves the inner fluid +2 % "
                       "compressed). reproduction/report/full/studies/README.md, findings 12 and 13"});

@@ -157,7 +157,7 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };
   auto prs = [&](int i) { return pressure_index_[static_cast<std::size_t>(i)]; };
   // Whose pressure a particle's gradient is taken against: its own (difference form), or for
-  // "difference_min" Koshizuka & Oka's p^_i = min_j p_j (Nucl. Sci. Eng. 123:421, 1996, Eq. 13),
+  // "difference_min" the MPS gradient's p^_i = min_j p_j (Koshizuka, Nobe & Oka, IJNMF 26:751, 1998),
   // here over the particle and its same-phase neighbours, chosen by the last step's pressures
   // and then taken implicitly: g (p_j - p_m(i)) pushes i away from every neighbour with a higher
   // pressure, a short-range repulsion that, like the difference form, no uniform pressure feels.

@@ -76,8 +76,8 @@ TEST(CoupledSystem, OnlyTheAdjointGradientFeelsAUniformPressure) {
 
 TEST(CoupledSystem, DifferenceMinTakesEachGradientAgainstTheLowestNeighbour) {
   // With a pressure that grew along x at the last step, "difference_min" moves each fluid
-  // particle's own-pressure entries to the column of its lowest same-phase neighbour (Koshizuka
-  // & Oka's p^_i), so its gradient block differs from the difference form's, and only there:
+  // particle's own-pressure entries to the column of its lowest same-phase neighbour (p^_i of
+  // Koshizuka, Nobe & Oka 1998), so its gradient block differs from the difference form's, and only there:
   // the divergence rows and the velocity block are the same.
   CaseParameters p;
   p.pressure_gradient = "difference";
