@@ -138,8 +138,8 @@ std::vector<KeyInfo> make_table() {
                    "the canonical dt = 4e-5 s, the value of the archived runs at Re = 0.2 (that form made the "
                    "motion depend on Re); 1e-8 and below, the limit in which the level is set by the discrete "
                    "system alone, held alpha = 1 cells at Ca_B = 0.5 and 0.05 from tumbling. The default's level is "
-                   "~8.5 Pa; 0.025 with shifting_beta = 0.3 keeps it below 1 Pa and gives the paper's uniform "
-                   "inclination and its tumbling at Ca_B = 0.95, with a shorter membrane period, but not the inner "
+                   "~8.5 Pa; 0.025 with shifting_beta = 0.3 keeps it below 1 Pa and gives the uniform cell "
+                   "Phi_LA 0.098-0.111 pi (paper 0.11 pi) and the paper's tumbling at Ca_B = 0.95 (and at 1), with a shorter membrane period, but not the inner "
                    "density bound while the cell tumbles (finding 13)"));
   t.push_back(real("density_source_gamma", "1", &P::density_source_gamma, 0.0, 1.0, false,
                    "density-drift source gamma*(n-n0)/(n0*dt) of the continuity row"));

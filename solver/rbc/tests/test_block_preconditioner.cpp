@@ -74,11 +74,12 @@ TEST(CoupledSystem, OnlyTheAdjointGradientFeelsAUniformPressure) {
   EXPECT_GT(adjoint, 0.1);
 }
 
-TEST(CoupledSystem, DifferenceMinTakesEachGradientAgainstTheLowestNeighbour) {
+TEST(CoupledSystem, DifferenceMinChangesOnlyTheGradientBlock) {
   // With a pressure that grew along x at the last step, "difference_min" moves each fluid
   // particle's own-pressure entries to the column of its lowest same-phase neighbour (p^_i of
   // Koshizuka, Nobe & Oka 1998), so its gradient block differs from the difference form's, and only there:
-  // the divergence rows and the velocity block are the same.
+  // the divergence rows and the velocity block are the same. (Which neighbour each row picks is
+  // not checked here, only that the choice moves the gradient block and nothing else.)
   CaseParameters p;
   p.pressure_gradient = "difference";
   const Eigen::Vector2d slope(1e6, 0.0);
