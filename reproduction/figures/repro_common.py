@@ -73,9 +73,10 @@ def particles_needed(manifest, tier, case_ids):
 
 
 def parse_sets(sets_list):
-    """run_case.py's --set key=value list as {key: float, or bool for true/false}; a later key wins.
-    Anything else is refused with the offending item (rbc-run's keys are numbers, booleans and the
-    few string keys that the case files set)."""
+    """run_case.py's --set key=value list as {key: float, bool for true/false, or str for a
+    double-quoted TOML string such as pressure_gradient="difference"}; a later key wins. Anything
+    else is refused with the offending item (so a mistyped number or boolean is not passed on as
+    text)."""
     extra = {}
     for kv in sets_list:
         k, sep, v = kv.partition("=")
@@ -84,15 +85,20 @@ def parse_sets(sets_list):
         if v in ("true", "false"):
             extra[k] = v == "true"
             continue
+        if len(v) >= 2 and v[0] == v[-1] == '"' and '"' not in v[1:-1]:
+            extra[k] = v[1:-1]
+            continue
         try:
             extra[k] = float(v)
         except ValueError:
-            raise ValueError("--set %s: value '%s' is neither a number nor true/false" % (k, v)) from None
+            raise ValueError("--set %s: value '%s' is neither a number, true/false nor a \"quoted\" string" % (k, v)) from None
     return extra
 
 
 def set_value_text(v):
     """A --set value as rbc-run reads it (TOML booleans are lower case)."""
+    if isinstance(v, str):
+        return '"%s"' % v
     return ("true" if v else "false") if isinstance(v, bool) else "%r" % v
 
 

@@ -120,7 +120,7 @@ std::vector<KeyInfo> make_table() {
                    "the time step, so runs at equal Re and Ca_B are similar; 1 is the former tau = 0.004 dt at "
                    "the canonical dt = 4e-5 s)"));
   t.push_back(KeyInfo{"pressure_gradient", "-", KeyKind::text, &P::pressure_gradient, 0, 0, false,
-                      {"adjoint", "difference", "difference_min"}, {}, true,
+                      {"adjoint", "difference", "difference_min", "adjoint_membrane_difference"}, {}, true,
                       "pressure gradient of the momentum rows: \"adjoint\" (-D^T, the adjoint of the divergence "
                       "rows, g (p_i + p_j) per pair: the system is symmetric, and a uniform pressure pushes on the "
                       "membrane and the walls, so the pressure level acts on the cell: see "
@@ -130,7 +130,9 @@ std::vector<KeyInfo> make_table() {
                       "solves the unsymmetric system) or \"difference_min\" (Koshizuka, Nobe & Oka's g (p_j - p^_i), p^_i the "
                       "lowest pressure among the particle and its same-phase neighbours at the last step: the "
                       "difference form with a short-range repulsion, which still leaves the inner fluid +2 % "
-                      "compressed). reproduction/report/full/studies/README.md, findings 12 and 13"});
+                      "compressed) or \"adjoint_membrane_difference\" (the adjoint in the fluid's rows, the difference form in the "
+                      "membrane's: the fluid keeps the level's repulsion, the membrane feels pressure differences "
+                      "only). reproduction/report/full/studies/README.md, findings 12 to 14"});
   t.push_back(real("pressure_gauge_compressibility", "1", &P::pressure_gauge_compressibility, 0.0, 1.0, false,
                    "diagonal compressibility epsilon on every pressure row, in units of 1/mu_out: it fixes the "
                    "pressure level of this closed domain. With pressure_gradient = \"adjoint\" that level pushes "

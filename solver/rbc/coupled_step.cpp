@@ -152,7 +152,16 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   const double c_grad = pressure_.gradient_factor();  // d/n0
   const double c_lap = pressure_.laplacian_factor();
   const double tau = p_.stabiliser_tau_over_viscous_time * rho * d0 * d0 / p_.mu_out_Pa_s;
-  const bool difference_gradient = p_.pressure_gradient != "adjoint";
+  // Which momentum rows take the difference form g (p_j - p_ref(i)) instead of the adjoint's
+  // g (p_i + p_j): none, all, or, for "adjoint_membrane_difference", the membrane's only. There the
+  // fluid keeps the adjoint's background-pressure repulsion -p c grad(n), which holds its particle
+  // spacing, while the membrane feels pressure differences only: the level's push on the
+  // membrane's lopsided neighbourhoods (studies findings 12, 13) is gone.
+  auto difference_row = [&](int i) {
+    if (p_.pressure_gradient == "adjoint") return false;
+    if (p_.pressure_gradient == "adjoint_membrane_difference") return P.type[static_cast<std::size_t>(i)] == ParticleType::membrane;
+    return true;
+  };
   rhs.setZero(unknowns_);
   auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };
   auto prs = [&](int i) { return pressure_index_[static_cast<std::size_t>(i)]; };
@@ -212,7 +221,7 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
           const double coeff = sign * g(c);
           if (vel(particle) >= 0) {
             t.emplace_back(row, vel(particle) + c, coeff);
-            if (!difference_gradient || particle != row_particle) t.emplace_back(vel(particle) + c, row, -coeff);
+            if (!difference_row(particle) || particle != row_particle) t.emplace_back(vel(particle) + c, row, -coeff);
             else if (prs(partner) >= 0)
               t.emplace_back(vel(particle) + c, prs(reference[static_cast<std::size_t>(particle)]), coeff);
           } else {

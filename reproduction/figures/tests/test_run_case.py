@@ -58,7 +58,16 @@ class RunCase(unittest.TestCase):
         self.assertIs(self.meta()["set"]["shifting_sees_membrane"], False)
         r = self.run_case("--set", "shifting_sees_membrane=no")
         self.assertEqual(r.returncode, 2)
-        self.assertIn("shifting_sees_membrane: value 'no' is neither a number nor true/false", r.stderr)
+        self.assertIn("shifting_sees_membrane: value 'no' is neither a number, true/false nor a", r.stderr)
+
+    def test_quoted_string_set_reaches_rbc_run_quoted(self):
+        r = self.run_case("--set", 'pressure_gradient="difference"', "--set", "end_gamma_t=20")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(rc.read_json(os.path.join(self.run_dir, "fake_sets.json"))["pressure_gradient"], '"difference"')
+        self.assertEqual(self.meta()["set"]["pressure_gradient"], "difference")
+        r = self.run_case("--set", 'pressure_gradient="diff')
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("pressure_gradient: value '\"diff' is neither", r.stderr)
 
     def test_continue_refusals_name_the_problem(self):
         r = self.run_case("--continue")

@@ -14,9 +14,11 @@
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/IterativeSolvers>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 using namespace rbc::coupled;
 using Sparse = Eigen::SparseMatrix<double>;
@@ -24,9 +26,11 @@ using Sparse = Eigen::SparseMatrix<double>;
 namespace {
 /// The flipped coupled matrix of a 3.8 x 1.3 um ellipse in the canonical case after packing,
 /// and its number of velocity rows; `last_pressure_Pa_per_m`, if not zero, gives the particles a
-/// last-step pressure growing along it (what "difference_min" chooses its references by).
+/// last-step pressure growing along it (what "difference_min" chooses its references by);
+/// `membrane_rows`, if given, receives which velocity rows belong to membrane particles.
 std::pair<Sparse, int> coupled_system(const CaseParameters& p = {},
-                                      const Eigen::Vector2d& last_pressure_Pa_per_m = Eigen::Vector2d::Zero()) {
+                                      const Eigen::Vector2d& last_pressure_Pa_per_m = Eigen::Vector2d::Zero(),
+                                      std::vector<bool>* membrane_rows = nullptr) {
   const Channel c = make_channel(p);
   Eigen::Matrix2Xd r(2, 48);
   for (int k = 0; k < 48; ++k) {
@@ -43,7 +47,9 @@ std::pair<Sparse, int> coupled_system(const CaseParameters& p = {},
   int velocity_rows = 0;
   for (int i = 0; i < s.particles.size(); ++i) {
     const auto t = s.particles.type[static_cast<std::size_t>(i)];
-    if (rbc::mps::is_mobile(t)) velocity_rows += 2;
+    if (!rbc::mps::is_mobile(t)) continue;
+    velocity_rows += 2;
+    if (membrane_rows) membrane_rows->insert(membrane_rows->end(), 2, t == rbc::mps::ParticleType::membrane);
   }
   return {m, velocity_rows};
 }
@@ -92,6 +98,44 @@ TEST(CoupledSystem, DifferenceMinChangesOnlyTheGradientBlock) {
   EXPECT_EQ((Sparse(plain.bottomRows(np)) - Sparse(lowest.bottomRows(np))).norm(), 0.0);
   const Sparse g_plain = plain.topRightCorner(nv, np), g_min = lowest.topRightCorner(nv, np);
   EXPECT_GT((g_plain - g_min).norm(), 0.1 * g_plain.norm());
+}
+
+TEST(CoupledSystem, AdjointMembraneDifferenceTakesTheDifferenceFormInMembraneRowsOnly) {
+  // "adjoint_membrane_difference": the membrane's momentum rows are the difference form's, every
+  // other row and block the adjoint's. So a uniform pressure pushes the fluid (the adjoint's
+  // repulsion next to the membrane and walls) and exerts no force on the membrane.
+  CaseParameters p;
+  p.pressure_gradient = "adjoint";
+  std::vector<bool> membrane;
+  const auto [adjoint, nv] = coupled_system(p, Eigen::Vector2d::Zero(), &membrane);
+  p.pressure_gradient = "difference";
+  const Sparse difference = coupled_system(p).first;
+  p.pressure_gradient = "adjoint_membrane_difference";
+  const Sparse mixed = coupled_system(p).first;
+  ASSERT_EQ(static_cast<int>(membrane.size()), nv);
+  ASSERT_GT(std::count(membrane.begin(), membrane.end(), true), 0);
+  const Eigen::Index np = adjoint.rows() - nv;
+  Eigen::VectorXd is_membrane(nv);
+  for (int k = 0; k < nv; ++k) is_membrane(k) = membrane[static_cast<std::size_t>(k)] ? 1.0 : 0.0;
+  const Sparse pick_membrane = Sparse(is_membrane.asDiagonal());
+  const Sparse pick_fluid = Sparse((Eigen::VectorXd::Ones(nv) - is_membrane).asDiagonal());
+  auto gradient = [&](const Sparse& m) { return Sparse(m.topRightCorner(nv, np)); };
+  EXPECT_EQ((Sparse(pick_membrane * gradient(mixed)) - Sparse(pick_membrane * gradient(difference))).norm(), 0.0);
+  EXPECT_EQ((Sparse(pick_fluid * gradient(mixed)) - Sparse(pick_fluid * gradient(adjoint))).norm(), 0.0);
+  EXPECT_EQ((Sparse(mixed.topLeftCorner(nv, nv)) - Sparse(adjoint.topLeftCorner(nv, nv))).norm(), 0.0);
+  EXPECT_EQ((Sparse(mixed.bottomRows(np)) - Sparse(adjoint.bottomRows(np))).norm(), 0.0);
+  // A uniform 1 Pa (the area multiplier's column left out): no force on any membrane row.
+  const Sparse g = gradient(mixed).leftCols(np - 1);
+  const Eigen::VectorXd force = g * Eigen::VectorXd::Ones(np - 1);
+  const double scale = (g.cwiseAbs() * Eigen::VectorXd::Ones(np - 1)).maxCoeff();
+  const double on_membrane = force.cwiseProduct(is_membrane).cwiseAbs().maxCoeff() / scale;
+  const double on_fluid = force.cwiseProduct(Eigen::VectorXd::Ones(nv) - is_membrane).cwiseAbs().maxCoeff() / scale;
+  std::printf("uniform pressure, adjoint_membrane_difference: largest |G 1| / |G| 1 on membrane rows %.2e, "
+              "on fluid rows %.2e\n", on_membrane, on_fluid);
+  EXPECT_LT(on_membrane, 1e-12);
+  // Non-zero, far above round-off (measured 0.045: the adjoint's 0.374 of the test above sits on
+  // membrane rows, where the neighbourhoods are most lopsided).
+  EXPECT_GT(on_fluid, 1e-3);
 }
 
 TEST(BlockTriangularPreconditioner, SolveInvertsTheBlockTriangle) {
