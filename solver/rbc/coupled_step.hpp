@@ -8,7 +8,9 @@
 //   [ A    G     -a ] [u]   [b]      A = rho/dt I - L_mu + (dt/d0^2) H   (viscous Laplacian with
 //   [ D    C      0 ] [p] = [s]          pairwise harmonic-mean viscosity, PSD spring Hessian H)
 //   [ a^T  0      0 ] [P]   [g]      D = MPS divergence, G = MPS pressure gradient (Koshizuka &
-//                                        Oka's difference form, or -D^T: `pressure_gradient`)
+//                                        Oka's difference form, -D^T, or -D^T in the fluid's
+//                                        rows and the difference form in the membrane's:
+//                                        `pressure_gradient`)
 //                                    C = -(tau/rho) L_p (stabiliser, tau in units of rho d0^2/mu_out)
 //                                        + a small compressibility that fixes the pressure level,
 //                                    s = gamma (n - n0)/(n0 dt)
