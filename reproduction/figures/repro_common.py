@@ -96,7 +96,7 @@ def parse_sets(sets_list):
 
 
 def set_value_text(v):
-    """A --set value as rbc-run reads it (TOML booleans are lower case)."""
+    """A --set value as rbc-run reads it (TOML booleans are lower case, strings double-quoted)."""
     if isinstance(v, str):
         return '"%s"' % v
     return ("true" if v else "false") if isinstance(v, bool) else "%r" % v

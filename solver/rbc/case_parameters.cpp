@@ -132,7 +132,7 @@ std::vector<KeyInfo> make_table() {
                       "difference form with a short-range repulsion, which still leaves the inner fluid +2 % "
                       "compressed) or \"adjoint_membrane_difference\" (the adjoint in the fluid's rows, the difference form in the "
                       "membrane's: the fluid keeps the level's repulsion, the membrane feels pressure differences "
-                      "only). reproduction/report/full/studies/README.md, findings 12 to 14"});
+                      "only; uniform cell Phi_LA 0.132 pi, gammaT_Mem 70, and alpha = 1 tumbling at Ca_B = 1). reproduction/report/full/studies/README.md, findings 12 to 14"});
   t.push_back(real("pressure_gauge_compressibility", "1", &P::pressure_gauge_compressibility, 0.0, 1.0, false,
                    "diagonal compressibility epsilon on every pressure row, in units of 1/mu_out: it fixes the "
                    "pressure level of this closed domain. With pressure_gradient = \"adjoint\" that level pushes "

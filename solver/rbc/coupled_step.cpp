@@ -157,10 +157,10 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   // fluid keeps the adjoint's background-pressure repulsion -p c grad(n), which holds its particle
   // spacing, while the membrane feels pressure differences only: the level's push on the
   // membrane's lopsided neighbourhoods (studies findings 12, 13) is gone.
+  const bool membrane_rows_only = p_.pressure_gradient == "adjoint_membrane_difference";
+  const bool any_difference = p_.pressure_gradient != "adjoint";
   auto difference_row = [&](int i) {
-    if (p_.pressure_gradient == "adjoint") return false;
-    if (p_.pressure_gradient == "adjoint_membrane_difference") return P.type[static_cast<std::size_t>(i)] == ParticleType::membrane;
-    return true;
+    return any_difference && (!membrane_rows_only || P.type[static_cast<std::size_t>(i)] == ParticleType::membrane);
   };
   rhs.setZero(unknowns_);
   auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };
