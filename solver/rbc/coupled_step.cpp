@@ -156,7 +156,7 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   // g (p_i + p_j): none, all, or, for "adjoint_membrane_difference", the membrane's only. There the
   // fluid keeps the adjoint's background-pressure repulsion -p c grad(n), which holds its particle
   // spacing, while the membrane feels pressure differences only: the level's push on the
-  // membrane's lopsided neighbourhoods (studies findings 12, 13) is gone.
+  // membrane's lopsided neighbourhoods (studies findings 12, 13) is gone; finding 14 measures it.
   const bool membrane_rows_only = p_.pressure_gradient == "adjoint_membrane_difference";
   const bool any_difference = p_.pressure_gradient != "adjoint";
   auto difference_row = [&](int i) {
