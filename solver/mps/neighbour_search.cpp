@@ -115,4 +115,22 @@ void NeighbourSearch::rebuild(const Eigen::Matrix2Xd& position_m) {
   }
 }
 
+void sort_pairs_by_index(std::vector<NeighbourPair>& pairs, int particle_count, std::vector<NeighbourPair>& scratch) {
+  std::vector<int> start(static_cast<std::size_t>(particle_count) + 1);
+  auto stable_pass = [&](auto key, const std::vector<NeighbourPair>& from, std::vector<NeighbourPair>& to) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const auto& q : from) {
+      const int k = key(q);
+      rbc::ensure_numerics(k >= 0 && k < particle_count, "sort_pairs_by_index: particle index ", k, " outside [0, ",
+                           particle_count, ")");
+      ++start[static_cast<std::size_t>(k) + 1];
+    }
+    for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+    to.resize(from.size());
+    for (const auto& q : from) to[static_cast<std::size_t>(start[static_cast<std::size_t>(key(q))]++)] = q;
+  };
+  stable_pass([](const NeighbourPair& q) { return q.j; }, pairs, scratch);
+  stable_pass([](const NeighbourPair& q) { return q.i; }, scratch, pairs);
+}
+
 } // namespace rbc::mps

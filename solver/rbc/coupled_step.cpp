@@ -71,8 +71,7 @@ void CoupledStep::find_neighbours(const CoupledState& s) {
     ensure_numerics(q.distance_m > 0.0, "particles ", q.i, " and ", q.j, " coincide at step ", s.step);
   // The collision pass updates velocities pair after pair, so its result depends on the
   // pair order: keep one fixed order, independent of the cell layout.
-  std::sort(pairs_.begin(), pairs_.end(),
-            [](const mps::NeighbourPair& a, const mps::NeighbourPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  mps::sort_pairs_by_index(pairs_, s.particles.size(), pair_scratch_);
   // Unknowns: two velocity components per mobile particle, one pressure per non-dummy
   // particle, and the area multiplier.
   const int n = s.particles.size();
@@ -499,13 +498,14 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
 
   find_neighbours(s);
   compute_number_density(s, d);
-  std::vector<Triplet> triplets;
-  triplets.reserve(pairs_.size() * 24);
-  const Eigen::Matrix2Xd force = membrane_forces(s, triplets, dt);
+  // Kept between steps: a fresh ~20 MB triplet buffer per step cost its page faults (perf).
+  triplets_.clear();
+  triplets_.reserve(pairs_.size() * 24);
+  const Eigen::Matrix2Xd force = membrane_forces(s, triplets_, dt);
   Eigen::VectorXd rhs;
-  assemble(s, force, triplets, rhs, dt);
+  assemble(s, force, triplets_, rhs, dt);
   Eigen::SparseMatrix<double> m(unknowns_, unknowns_);
-  m.setFromTriplets(triplets.begin(), triplets.end());
+  m.setFromTriplets(triplets_.begin(), triplets_.end());
   Eigen::VectorXd x;
   solve(m, rhs, x, d, s.step);
 

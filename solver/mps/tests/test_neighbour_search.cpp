@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 #include <utility>
@@ -49,6 +50,31 @@ TEST(NeighbourSearch, MatchesBruteForceWithPeriodicWrap) {
     EXPECT_GT(wrapped, 0) << "test must include pairs across the seam";
     std::printf("L=%.1f: %zu pairs (%d across the periodic seam) match brute force\n", length, found.size(), wrapped);
   }
+}
+
+TEST(NeighbourSearch, CountingSortGivesTheComparisonSortOrder) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 20.0);
+  Eigen::Matrix2Xd x(2, 900);
+  for (int k = 0; k < x.cols(); ++k) x.col(k) = Eigen::Vector2d(u(rng), u(rng));
+  NeighbourSearch s(3.1, 20.0);
+  s.rebuild(x);
+  auto expected = s.pairs();
+  const auto by_index = [](const NeighbourPair& a, const NeighbourPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; };
+  ASSERT_FALSE(std::is_sorted(expected.begin(), expected.end(), by_index)) << "the cell order must need sorting";
+  std::sort(expected.begin(), expected.end(), by_index);
+  auto sorted = s.pairs();
+  std::vector<NeighbourPair> scratch;
+  sort_pairs_by_index(sorted, static_cast<int>(x.cols()), scratch);
+  ASSERT_EQ(sorted.size(), expected.size());
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    ASSERT_EQ(sorted[k].i, expected[k].i) << "pair " << k;
+    ASSERT_EQ(sorted[k].j, expected[k].j) << "pair " << k;
+    ASSERT_EQ(sorted[k].distance_m, expected[k].distance_m) << "pair " << k;
+    ASSERT_EQ(sorted[k].r_ij_m, expected[k].r_ij_m) << "pair " << k;
+  }
+  auto bad = s.pairs();
+  EXPECT_THROW(sort_pairs_by_index(bad, 10, scratch), rbc::NumericalError);
 }
 
 TEST(NeighbourSearch, RejectsTooShortPeriod) {
