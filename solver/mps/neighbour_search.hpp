@@ -47,7 +47,7 @@ private:
 /// Puts the pairs in lexicographic (i, j) order, the order std::sort by (i, j) gives (no two
 /// pairs share both indices), in O(pairs + particles): a counting sort by j, then a stable one
 /// by i. The coupled step needs a fixed order (its collision pass is order-dependent); a
-/// comparison sort of its ~50k pairs took ~9 % of the step (perf, 2026-12-20). `scratch`
+/// comparison sort of its pairs took ~9 % of the step's perf samples (2026-12-20). `scratch`
 /// keeps its capacity between calls. NumericalError if an index is outside [0, particle_count).
 void sort_pairs_by_index(std::vector<NeighbourPair>& pairs, int particle_count, std::vector<NeighbourPair>& scratch);
 

@@ -498,7 +498,7 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
 
   find_neighbours(s);
   compute_number_density(s, d);
-  // Kept between steps: a fresh ~20 MB triplet buffer per step cost its page faults (perf).
+  // Kept between steps: a fresh buffer of 24 triplets per pair every step cost its page faults (perf).
   triplets_.clear();
   triplets_.reserve(pairs_.size() * 24);
   const Eigen::Matrix2Xd force = membrane_forces(s, triplets_, dt);

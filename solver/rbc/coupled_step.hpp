@@ -124,7 +124,7 @@ private:
   mps::KernelConstants viscous_, pressure_; ///< n0 and lambda from the square lattice (MPS core)
   mps::NeighbourSearch search_;             ///< cell list over the larger of the two radii
   std::vector<mps::NeighbourPair> pairs_;   ///< this step's pairs, sorted by (i, j)
-  std::vector<mps::NeighbourPair> pair_scratch_;
+  std::vector<mps::NeighbourPair> pair_scratch_; ///< work space of the counting sort (capacity kept)
   std::vector<Eigen::Triplet<double>> triplets_; ///< this step's matrix entries (capacity kept)
   std::vector<int> velocity_index_; ///< per particle: first velocity unknown, or -1
   std::vector<int> pressure_index_; ///< per particle: pressure unknown, or -1
