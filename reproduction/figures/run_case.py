@@ -18,6 +18,12 @@ source_fingerprint); rbc-run --restart checks the case hash once more. --fresh s
 Before a run, DIR/repro_case.partial.json records what resuming needs; it becomes
 repro_case.json when the run succeeds. The wall time of a resumed run counts each earlier
 attempt up to its last checkpoint (the work after it was lost and is done again).
+
+An interrupted run that may not be resumed (other settings or run sources) is never deleted: its
+folder is moved aside to DIR.interrupted-K before the fresh start, because it may hold hours of
+work (a x4 run, 2.5 h, was lost this way on 2026-12-20 after a comment-only commit). When the
+difference in sources is known not to change a run (comments, documents), --resume-changed-sources
+resumes it anyway and records both commits and fingerprints in repro_case.json.
 """
 import argparse
 import os
@@ -42,10 +48,15 @@ def main():
     p.add_argument("--continue", dest="extend", action="store_true",
                    help="continue the earlier run in DIR from its last checkpoint to this end_gamma_t")
     p.add_argument("--fresh", action="store_true",
-                   help="start afresh even if DIR holds an interrupted run of the same settings")
+                   help="start afresh even if DIR holds an interrupted run of the same settings (discarding it)")
+    p.add_argument("--resume-changed-sources", action="store_true",
+                   help="resume an interrupted run of the same settings even though the run sources changed since "
+                        "it started (say, a comment-only commit); both commits are recorded")
     a = p.parse_args()
     if a.fresh and a.extend:
         sys.exit("run_case.py: --fresh and --continue exclude each other")
+    if a.resume_changed_sources and (a.fresh or a.extend):
+        sys.exit("run_case.py: --resume-changed-sources excludes --fresh and --continue")
     m = rc.load_manifest()
     if a.tier not in m["tiers"]:
         sys.exit("run_case.py: unknown --tier '%s' (known: %s)" % (a.tier, ", ".join(m["tiers"])))
@@ -87,11 +98,18 @@ def main():
                      % (out, old_end, new_end))
         cmd += ["--restart", out]
     partial_path = os.path.join(out, "repro_case.partial.json")
+    commit = rc.source_commit()  # before the run: a commit made while it runs is not its source
     partial = None if a.extend else {"case": a.case, "tier": a.tier, "set": sets,
-                                     "source_fingerprint": rc.source_fingerprint(),
+                                     "source_fingerprint": rc.source_fingerprint(), "commit": commit,
                                      "earlier_wall_time_s": 0.0, "attempts": 1}
-    interrupted = None if a.extend or a.fresh else resumable(out, partial)
+    interrupted = None if a.extend or a.fresh else resumable(out, partial, a.resume_changed_sources)
     if interrupted is not None:
+        if interrupted.get("source_fingerprint") != partial["source_fingerprint"]:
+            partial["source_changes"] = interrupted.get("source_changes", []) + [{
+                "from_commit": interrupted.get("commit"), "from_fingerprint": interrupted.get("source_fingerprint"),
+                "to_commit": commit, "to_fingerprint": partial["source_fingerprint"]}]
+        elif "source_changes" in interrupted:
+            partial["source_changes"] = interrupted["source_changes"]
         cmd += ["--restart", out]
         partial["earlier_wall_time_s"] = interrupted["earlier_wall_time_s"] + max(
             0.0, os.path.getmtime(os.path.join(out, "checkpoint.bin")) - interrupted["attempt_started"])
@@ -108,7 +126,6 @@ def main():
     for stale in stale_files:
         if os.path.exists(os.path.join(out, stale)):
             os.remove(os.path.join(out, stale))
-    commit = rc.source_commit()  # before the run: a commit made while it runs is not its source
     start = time.time()
     if partial is not None:
         partial["attempt_started"] = start
@@ -124,6 +141,8 @@ def main():
         meta["wall_time_s"] = wall + partial["earlier_wall_time_s"]
         meta["resumed"] = {"attempts": partial["attempts"],
                            "earlier_wall_time_s_to_last_checkpoint": partial["earlier_wall_time_s"]}
+        if "source_changes" in partial:
+            meta["resumed"]["source_changes"] = partial["source_changes"]
     if earlier is not None:
         meta["wall_time_s"] = wall + float(earlier.get("wall_time_s", 0))
         meta["continued"] = {"from_end_gamma_t": old_end,
@@ -134,9 +153,9 @@ def main():
     print("run_case.py: %s (%s) done in %.1f s" % (a.case, a.tier, wall))
 
 
-def resumable(out, partial):
-    """The record of an interrupted run in `out` that may be resumed with these settings, or None
-    (saying why when there is a record that may not)."""
+def resumable(out, partial, across_source_change=False):
+    """The record of an interrupted run in `out` that may be resumed with these settings, or None.
+    An interrupted run that may not be resumed is moved aside (see the module doc), saying why."""
     earlier = rc.read_json(os.path.join(out, "repro_case.partial.json"))
     if earlier is None:
         return None
@@ -144,16 +163,43 @@ def resumable(out, partial):
         return None  # interrupted before its first checkpoint: nothing to resume
     why = None
     if os.path.exists(os.path.join(out, "repro_case.json")):
-        why = "it has a finished run's repro_case.json too"
-    elif any(earlier.get(k) != partial[k] for k in ("case", "tier", "set")):
+        return None  # a finished run's folder (its partial record is stale): rerun afresh
+    if any(earlier.get(k) != partial[k] for k in ("case", "tier", "set")):
         why = "it was started with other settings (%r)" % (earlier.get("set"),)
-    elif partial["source_fingerprint"] is None or earlier.get("source_fingerprint") != partial["source_fingerprint"]:
-        why = "its run sources differ from this checkout's (fingerprint %s, now %s)" % (
-            earlier.get("source_fingerprint"), partial["source_fingerprint"])
-    if why:
-        print("run_case.py: not resuming the interrupted run in %s: %s; starting afresh" % (out, why), flush=True)
-        return None
-    return earlier
+    elif partial["source_fingerprint"] is None:
+        why = "this checkout's run sources cannot be fingerprinted (no git)"
+    elif earlier.get("source_fingerprint") != partial["source_fingerprint"] and not across_source_change:
+        why = "its run sources differ from this checkout's (fingerprint %s, now %s%s)" % (
+            earlier.get("source_fingerprint"), partial["source_fingerprint"], changed_sources(earlier.get("commit")))
+    if why is None:
+        return earlier
+    aside = moved_aside(out)
+    print("run_case.py: not resuming the interrupted run in %s: %s; it is kept in %s, and this run starts "
+          "afresh. If the change cannot alter a run, resume it instead: move it back and call run_case.py "
+          "again with --resume-changed-sources." % (out, why, aside), flush=True)
+    return None
+
+
+def changed_sources(commit):
+    """', started from COMMIT; run sources changed since: A, B' when the run's start commit was clean."""
+    if not commit or commit.endswith("+dirty") or commit == "unknown":
+        return ", started from %s" % commit if commit else ""
+    try:
+        names = subprocess.check_output(["git", "-C", rc.SOURCE_ROOT, "diff", "--name-only", commit, "--"]
+                                        + rc.RUN_SOURCES, text=True, stderr=subprocess.DEVNULL).split()
+    except (OSError, subprocess.CalledProcessError):
+        return ", started from %s" % commit
+    return ", started from %s; run sources changed since: %s" % (commit, ", ".join(names) or "none committed")
+
+
+def moved_aside(out):
+    """Rename the folder `out` to the first free `out.interrupted-K` and return that name."""
+    k = 1
+    while os.path.exists("%s.interrupted-%d" % (out, k)):
+        k += 1
+    aside = "%s.interrupted-%d" % (out, k)
+    os.rename(out, aside)
+    return aside
 
 
 if __name__ == "__main__":

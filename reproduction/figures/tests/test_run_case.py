@@ -3,7 +3,9 @@
 extends it from its checkpoint (rbc-run --restart into the same folder) with the wall times added,
 and refuses, naming the folder or key, when there is nothing to continue, the earlier run already
 reached the end, or a setting other than end_gamma_t differs; an interrupted run is resumed from its
-checkpoint unless its settings or run sources differ or --fresh is given; --check writes nothing."""
+checkpoint unless its settings or run sources differ (then it is moved aside, never deleted) or --fresh
+is given; --resume-changed-sources resumes across a change of sources and records it; --check writes
+nothing."""
 import os
 import subprocess
 import sys
@@ -111,29 +113,66 @@ class RunCase(unittest.TestCase):
         self.assertFalse(self.restarted())
         self.assertNotIn("resumed", self.meta())
 
-    def test_an_interrupted_run_of_other_settings_or_with_fresh_starts_afresh(self):
+    def kept_aside(self, k=1):
+        """The folder an interrupted run was moved to, checked to still hold its checkpoint."""
+        aside = "%s.interrupted-%d" % (self.run_dir, k)
+        self.assertTrue(os.path.exists(os.path.join(aside, "checkpoint.bin")), aside)
+        self.assertTrue(os.path.exists(os.path.join(aside, "repro_case.partial.json")), aside)
+        return aside
+
+    def test_an_interrupted_run_of_other_settings_is_kept_aside_and_fresh_discards(self):
         self.interrupted_run("--set", "alpha=0.5")
         r = self.run_case()
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("not resuming the interrupted run in %s: it was started with other settings" % self.run_dir,
                       r.stdout)
+        self.assertIn("it is kept in %s" % self.kept_aside(1), r.stdout)
+        self.assertEqual(rc.read_json(os.path.join(self.kept_aside(1), "repro_case.partial.json"))["set"]["alpha"], 0.5)
         self.assertFalse(self.restarted())
+        self.interrupted_run("--set", "alpha=0.5")
+        self.assertEqual(self.run_case().returncode, 0)
+        self.kept_aside(2)  # a second one does not overwrite the first
         self.interrupted_run()
         self.assertEqual(self.run_case("--fresh").returncode, 0)
         self.assertFalse(self.restarted())
         self.assertNotIn("resumed", self.meta())
+        self.assertFalse(os.path.exists("%s.interrupted-3" % self.run_dir))  # --fresh discards, as asked
 
-    def test_an_interrupted_run_of_other_sources_starts_afresh(self):
-        self.interrupted_run()
+    def fake_other_sources(self):
         partial_path = os.path.join(self.run_dir, "repro_case.partial.json")
         partial = rc.read_json(partial_path)
         self.assertEqual(partial["source_fingerprint"], rc.source_fingerprint())
+        self.assertEqual(partial["commit"], rc.source_commit())
         partial["source_fingerprint"] = "0123456789abcdef"
         rc.write_json_atomically(partial_path, partial)
+
+    def test_an_interrupted_run_of_other_sources_is_kept_aside(self):
+        self.interrupted_run()
+        self.fake_other_sources()
         r = self.run_case()
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("its run sources differ from this checkout's (fingerprint 0123456789abcdef", r.stdout)
+        self.assertIn("it is kept in %s" % self.kept_aside(), r.stdout)
         self.assertFalse(self.restarted())
+
+    def test_resume_changed_sources_resumes_and_records_both_commits(self):
+        self.interrupted_run()
+        self.fake_other_sources()
+        r = self.run_case("--resume-changed-sources")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(self.restarted())
+        change, = self.meta()["resumed"]["source_changes"]
+        self.assertEqual(change["from_fingerprint"], "0123456789abcdef")
+        self.assertEqual(change["to_fingerprint"], rc.source_fingerprint())
+        self.assertEqual(change["to_commit"], rc.source_commit())
+        self.assertFalse(os.path.exists("%s.interrupted-1" % self.run_dir))
+        # Other settings are never resumed, with or without the flag.
+        self.interrupted_run("--set", "alpha=0.5")
+        r = self.run_case("--resume-changed-sources")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertFalse(self.restarted())
+        self.kept_aside()
+        self.assertNotEqual(self.run_case("--resume-changed-sources", "--fresh").returncode, 0)
 
     def test_check_writes_nothing(self):
         r = self.run_case("--check")
