@@ -161,7 +161,7 @@ def resumable(out, partial, across_source_change=False):
         return None
     if not os.path.exists(os.path.join(out, "checkpoint.bin")):
         return None  # interrupted before its first checkpoint: nothing to resume
-    why = None
+    why, hint = None, "with the --set list it was started with"
     if os.path.exists(os.path.join(out, "repro_case.json")):
         return None  # a finished run's folder (its partial record is stale): rerun afresh
     if any(earlier.get(k) != partial[k] for k in ("case", "tier", "set")):
@@ -171,12 +171,12 @@ def resumable(out, partial, across_source_change=False):
     elif earlier.get("source_fingerprint") != partial["source_fingerprint"] and not across_source_change:
         why = "its run sources differ from this checkout's (fingerprint %s, now %s%s)" % (
             earlier.get("source_fingerprint"), partial["source_fingerprint"], changed_sources(earlier.get("commit")))
+        hint = "from a checkout of its start commit, or here with --resume-changed-sources if the change cannot alter a run"
     if why is None:
         return earlier
     aside = moved_aside(out)
-    print("run_case.py: not resuming the interrupted run in %s: %s; it is kept in %s, and this run starts "
-          "afresh. If the change cannot alter a run, resume it instead: move it back and call run_case.py "
-          "again with --resume-changed-sources." % (out, why, aside), flush=True)
+    print("run_case.py: not resuming the interrupted run in %s: %s; it is kept in %s, and this run starts afresh "
+          "(to finish that one, call run_case.py with --out %s %s)" % (out, why, aside, aside, hint), flush=True)
     return None
 
 
@@ -189,7 +189,7 @@ def changed_sources(commit):
                                         + rc.RUN_SOURCES, text=True, stderr=subprocess.DEVNULL).split()
     except (OSError, subprocess.CalledProcessError):
         return ", started from %s" % commit
-    return ", started from %s; run sources changed since: %s" % (commit, ", ".join(names) or "none committed")
+    return ", started from %s; run sources changed since: %s" % (commit, ", ".join(names) or "none tracked by git")
 
 
 def moved_aside(out):

@@ -127,6 +127,7 @@ class RunCase(unittest.TestCase):
         self.assertIn("not resuming the interrupted run in %s: it was started with other settings" % self.run_dir,
                       r.stdout)
         self.assertIn("it is kept in %s" % self.kept_aside(1), r.stdout)
+        self.assertIn("with --out %s with the --set list it was started with" % self.kept_aside(1), r.stdout)
         self.assertEqual(rc.read_json(os.path.join(self.kept_aside(1), "repro_case.partial.json"))["set"]["alpha"], 0.5)
         self.assertFalse(self.restarted())
         self.interrupted_run("--set", "alpha=0.5")
@@ -152,8 +153,15 @@ class RunCase(unittest.TestCase):
         r = self.run_case()
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("its run sources differ from this checkout's (fingerprint 0123456789abcdef", r.stdout)
-        self.assertIn("it is kept in %s" % self.kept_aside(), r.stdout)
+        aside = self.kept_aside()
+        self.assertIn("it is kept in %s" % aside, r.stdout)
+        self.assertIn("call run_case.py with --out %s from a checkout of its start commit" % aside, r.stdout)
         self.assertFalse(self.restarted())
+        # Finished where it was kept, as the message says.
+        r = self.run_case("--out", aside, "--resume-changed-sources")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("restarted_from", rc.read_json(os.path.join(aside, "fake_sets.json")))
+        self.assertEqual(rc.read_json(os.path.join(aside, "repro_case.json"))["resumed"]["attempts"], 2)
 
     def test_resume_changed_sources_resumes_and_records_both_commits(self):
         self.interrupted_run()
