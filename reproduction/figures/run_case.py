@@ -168,6 +168,7 @@ def resumable(out, partial, across_source_change=False):
         why = "it was started with other settings (%r)" % (earlier.get("set"),)
     elif partial["source_fingerprint"] is None:
         why = "this checkout's run sources cannot be fingerprinted (no git)"
+        hint = "from a git checkout of its start commit"
     elif earlier.get("source_fingerprint") != partial["source_fingerprint"] and not across_source_change:
         why = "its run sources differ from this checkout's (fingerprint %s, now %s%s)" % (
             earlier.get("source_fingerprint"), partial["source_fingerprint"], changed_sources(earlier.get("commit")))
