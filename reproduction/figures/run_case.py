@@ -161,9 +161,9 @@ def resumable(out, partial, across_source_change=False):
         return None
     if not os.path.exists(os.path.join(out, "checkpoint.bin")):
         return None  # interrupted before its first checkpoint: nothing to resume
-    why, hint = None, "with the --set list it was started with"
     if os.path.exists(os.path.join(out, "repro_case.json")):
         return None  # a finished run's folder (its partial record is stale): rerun afresh
+    why, hint = None, "with the --set list it was started with"
     if any(earlier.get(k) != partial[k] for k in ("case", "tier", "set")):
         why = "it was started with other settings (%r)" % (earlier.get("set"),)
     elif partial["source_fingerprint"] is None:
