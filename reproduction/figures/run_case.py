@@ -9,7 +9,9 @@ successful run, and the wall time, so verdicts and the report can read them back
 --continue extends an earlier run of the same case in DIR to a later end_gamma_t (e.g. after the
 manifest's end was raised) from its final checkpoint, instead of starting again: rbc-run
 --restart gives the same result as an uninterrupted run (verification/reliability). Every
---set value other than end_gamma_t must equal the earlier run's; the wall times are added.
+--set value other than end_gamma_t must equal the earlier run's; the wall times are added. A
+continuation that is interrupted is resumed by the same --continue call from its last checkpoint
+(DIR/repro_case.continuing.json records it), and the time up to that checkpoint is counted too.
 
 A run that was interrupted (killed, a session or a cluster job's time limit ended) is resumed from
 its last checkpoint when run_case.py is called again for the same folder, instead of starting
@@ -97,6 +99,7 @@ def main():
             sys.exit("run_case.py: --continue: the earlier run in %s already reached end_gamma_t = %g (now %g)"
                      % (out, old_end, new_end))
         cmd += ["--restart", out]
+        continuing = continuation_record(out, earlier)
     partial_path = os.path.join(out, "repro_case.partial.json")
     commit = rc.source_commit()  # before the run: a commit made while it runs is not its source
     partial = None if a.extend else {"case": a.case, "tier": a.tier, "set": sets,
@@ -122,11 +125,15 @@ def main():
     # (A continuation keeps repro_case.json until it succeeds, so a failed one can be retried.)
     # A fresh start also drops an old checkpoint, so that if it is interrupted before its first
     # one, no later call resumes from a checkpoint this run did not write.
-    stale_files = ("summary.json",) if a.extend or interrupted else ("summary.json", "repro_case.json", "checkpoint.bin")
+    stale_files = ("summary.json",) if a.extend else ("summary.json", CONTINUING) if interrupted else (
+        "summary.json", "repro_case.json", "checkpoint.bin", CONTINUING)
     for stale in stale_files:
         if os.path.exists(os.path.join(out, stale)):
             os.remove(os.path.join(out, stale))
     start = time.time()
+    if a.extend:
+        continuing["attempt_started"] = start
+        rc.write_json_atomically(os.path.join(out, CONTINUING), continuing)
     if partial is not None:
         partial["attempt_started"] = start
         os.makedirs(out, exist_ok=True)
@@ -144,13 +151,37 @@ def main():
         if "source_changes" in partial:
             meta["resumed"]["source_changes"] = partial["source_changes"]
     if earlier is not None:
-        meta["wall_time_s"] = wall + float(earlier.get("wall_time_s", 0))
+        meta["wall_time_s"] = wall + float(earlier.get("wall_time_s", 0)) + continuing["earlier_wall_time_s"]
         meta["continued"] = {"from_end_gamma_t": old_end,
                              "earlier_commit": earlier.get("commit"), "earlier_wall_time_s": earlier.get("wall_time_s")}
+        if continuing["attempts"] > 1:
+            meta["continued"].update(attempts=continuing["attempts"],
+                                     earlier_wall_time_s_to_last_checkpoint=continuing["earlier_wall_time_s"])
     rc.write_json_atomically(os.path.join(out, "repro_case.json"), meta)
     if partial is not None:
         os.remove(partial_path)
+    if a.extend:
+        os.remove(os.path.join(out, CONTINUING))
     print("run_case.py: %s (%s) done in %.1f s" % (a.case, a.tier, wall))
+
+
+CONTINUING = "repro_case.continuing.json"
+
+
+def continuation_record(out, earlier):
+    """The record of this --continue attempt: the earlier continuation of the same finished run that was
+    interrupted, if any (rbc-run --restart then resumes from its last checkpoint), with the time it had spent
+    up to that checkpoint counted; otherwise a first attempt."""
+    record = {"of_run": {"commit": earlier.get("commit"), "wall_time_s": earlier.get("wall_time_s")},
+              "earlier_wall_time_s": 0.0, "attempts": 1}
+    before = rc.read_json(os.path.join(out, CONTINUING))
+    if before is None or before.get("of_run") != record["of_run"]:
+        return record  # none, or left by a continuation of another run that this folder held before
+    done = max(0.0, os.path.getmtime(os.path.join(out, "checkpoint.bin")) - before["attempt_started"])
+    record.update(earlier_wall_time_s=before["earlier_wall_time_s"] + done, attempts=before["attempts"] + 1)
+    print("run_case.py: resuming the interrupted continuation in %s from its last checkpoint (attempt %d)"
+          % (out, record["attempts"]), flush=True)
+    return record
 
 
 def resumable(out, partial, across_source_change=False):

@@ -2,7 +2,8 @@
 """run_case.py with a stand-in rbc-run: a run records its settings and wall time; --continue
 extends it from its checkpoint (rbc-run --restart into the same folder) with the wall times added,
 and refuses, naming the folder or key, when there is nothing to continue, the earlier run already
-reached the end, or a setting other than end_gamma_t differs; an interrupted run is resumed from its
+reached the end, or a setting other than end_gamma_t differs; an interrupted continuation is resumed by
+the same call with its time counted; an interrupted run is resumed from its
 checkpoint unless its settings or run sources differ (then it is moved aside, never deleted) or --fresh
 is given; --resume-changed-sources resumes across a change of sources and records it; --check writes
 nothing."""
@@ -52,6 +53,38 @@ class RunCase(unittest.TestCase):
         self.assertGreater(second["wall_time_s"], first["wall_time_s"])
         sets = rc.read_json(os.path.join(self.run_dir, "fake_sets.json"))
         self.assertEqual(sets["restarted_from"], self.run_dir)
+
+    def test_an_interrupted_continuation_is_resumed_and_its_time_counted(self):
+        r = self.run_case("--set", "end_gamma_t=200")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        first = self.meta()
+        r = subprocess.run([sys.executable, SCRIPT, "--root", self.root, "--bin-dir", self.bin, "--tier", "full",
+                            "--case", CASE, "--continue"], capture_output=True, text=True,
+                           env=dict(os.environ, FAKE_INTERRUPT="1"))
+        self.assertEqual(r.returncode, 143, r.stderr)
+        self.assertEqual(self.meta(), first)  # the finished run's record stands until a continuation succeeds
+        record = os.path.join(self.run_dir, "repro_case.continuing.json")
+        self.assertTrue(os.path.exists(record))
+        r = self.run_case("--continue")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("resuming the interrupted continuation in %s" % self.run_dir, r.stdout)
+        self.assertTrue(self.restarted())
+        second = self.meta()
+        self.assertEqual(second["set"]["end_gamma_t"], 300)
+        self.assertEqual(second["continued"]["attempts"], 2)
+        self.assertGreaterEqual(second["continued"]["earlier_wall_time_s_to_last_checkpoint"], 0.0)
+        self.assertGreaterEqual(second["wall_time_s"], first["wall_time_s"]
+                                + second["continued"]["earlier_wall_time_s_to_last_checkpoint"])
+        self.assertFalse(os.path.exists(record))
+        # A fresh run of the case leaves no record behind for a later continuation to count.
+        r = subprocess.run([sys.executable, SCRIPT, "--root", self.root, "--bin-dir", self.bin, "--tier", "full",
+                            "--case", CASE, "--continue", "--set", "end_gamma_t=400"], capture_output=True, text=True,
+                           env=dict(os.environ, FAKE_INTERRUPT="1"))
+        self.assertEqual(r.returncode, 143, r.stderr)
+        self.assertTrue(os.path.exists(record))
+        self.assertEqual(self.run_case().returncode, 0)
+        self.assertFalse(os.path.exists(record))
+        self.assertNotIn("continued", self.meta())
 
     def test_boolean_set_reaches_rbc_run_in_toml_spelling_and_a_bad_value_is_refused(self):
         r = self.run_case("--set", "shifting_sees_membrane=false", "--set", "end_gamma_t=20")
