@@ -114,8 +114,7 @@ def main():
         elif "source_changes" in interrupted:
             partial["source_changes"] = interrupted["source_changes"]
         cmd += ["--restart", out]
-        partial["earlier_wall_time_s"] = interrupted["earlier_wall_time_s"] + max(
-            0.0, os.path.getmtime(os.path.join(out, "checkpoint.bin")) - interrupted["attempt_started"])
+        partial["earlier_wall_time_s"] = interrupted["earlier_wall_time_s"] + time_to_last_checkpoint(out, interrupted)
         partial["attempts"] = interrupted["attempts"] + 1
         print("run_case.py: resuming the interrupted run in %s from its last checkpoint (attempt %d)"
               % (out, partial["attempts"]), flush=True)
@@ -168,6 +167,12 @@ def main():
 CONTINUING = "repro_case.continuing.json"
 
 
+def time_to_last_checkpoint(out, attempt):
+    """Seconds an interrupted attempt (its record's attempt_started) ran until its last checkpoint in `out`:
+    the work after that checkpoint is lost and done again, so it is not counted."""
+    return max(0.0, os.path.getmtime(os.path.join(out, "checkpoint.bin")) - attempt["attempt_started"])
+
+
 def continuation_record(out, earlier):
     """The record of this --continue attempt: the earlier continuation of the same finished run that was
     interrupted, if any (rbc-run --restart then resumes from its last checkpoint), with the time it had spent
@@ -177,8 +182,8 @@ def continuation_record(out, earlier):
     before = rc.read_json(os.path.join(out, CONTINUING))
     if before is None or before.get("of_run") != record["of_run"]:
         return record  # none, or left by a continuation of another run that this folder held before
-    done = max(0.0, os.path.getmtime(os.path.join(out, "checkpoint.bin")) - before["attempt_started"])
-    record.update(earlier_wall_time_s=before["earlier_wall_time_s"] + done, attempts=before["attempts"] + 1)
+    record.update(earlier_wall_time_s=before["earlier_wall_time_s"] + time_to_last_checkpoint(out, before),
+                  attempts=before["attempts"] + 1)
     print("run_case.py: resuming the interrupted continuation in %s from its last checkpoint (attempt %d)"
           % (out, record["attempts"]), flush=True)
     return record
