@@ -10,6 +10,17 @@ longer than one working session can be completed over several, and its report re
           for every finished numerical-study run under ROOT/TIER/studies, into studies/RUN/. The
           run's provenance (the commit run_case.py recorded, else --commit; the time the run
           ended) is added to the archived repro_case.json.
+          A run still in progress or interrupted (a checkpoint.bin and run_case.py's
+          repro_case.partial.json or repro_case.continuing.json, no finished result) is saved
+          whole enough to be resumed on another machine, into DEST_in_progress/NAME/ (and
+          fig5_runs_in_progress, studies_in_progress): its checkpoint, its full angles.csv (a
+          resumed run must be analysed on the whole series), run.log, case.toml, run_case.py's
+          records and the membrane series (membrane_*.vtp); not the fluid series, which is too
+          large to keep (a resumed run's fluid.pvd then names fluid_*.vtu files that only the
+          machine it started on had). in_progress.json records when the checkpoint was written,
+          because a git checkout does not keep file times and run_case.py counts an interrupted
+          attempt's time up to its checkpoint's. Once the run has finished and is saved, its
+          in-progress copy is removed.
   restore copies the archive back into ROOT/TIER/runs/CASE/ (and fig5_runs into
           ROOT/TIER/figures/fig5/runs/RUN/, studies into ROOT/TIER/studies/RUN/) for every run
           whose folder is missing or empty, so
@@ -17,7 +28,9 @@ longer than one working session can be completed over several, and its report re
           replaced by an archived result; restored repro_case.json files keep their "archived"
           record, which the report lists. bisect_transition.py reuses a restored bisection run
           whose settings match instead of running it again, so Fig. 5 too can be completed over
-          several sessions.
+          several sessions. Saved runs in progress are restored first, with their checkpoint's
+          time set back, so that calling the same ctest test or run_case.py resumes them; a
+          finished archived run of the same name is then not restored over it.
 
 Both write a complete folder under a temporary name and then rename it, so an interrupted
 save or restore leaves the old result or the new one, never a mixture.
@@ -42,6 +55,12 @@ KEPT_COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perim
                 "inner_particles_outside", "inner_density_mean_deviation", "inner_density_max_deviation",
                 "transmural_pressure_Pa"]
 COPIED = ["summary.json", "motion_segments.json", "case.toml", "run.log"]
+# What resuming a run needs, checkpoint first: the files after it only grow past what it records
+# (rbc-run --restart truncates angles.csv back to the checkpoint's length).
+IN_PROGRESS_COPIED = ["checkpoint.bin", "repro_case.partial.json", "repro_case.continuing.json", "repro_case.json",
+                      "case.toml", "run.log", "angles.csv"]
+IN_PROGRESS_RECORD = "in_progress.json"
+MEMBRANE_FRAME = re.compile(r"^membrane_[0-9]+\.vtp$")
 
 
 def fail(message):
@@ -130,50 +149,134 @@ def save_run(a, src, dst):
     return True
 
 
+def in_progress_dir(archive):
+    """Where the runs in progress of the archive folder `archive` are kept (runs -> runs_in_progress)."""
+    return archive.rstrip(os.sep) + "_in_progress"
+
+
+def is_in_progress(src, finished):
+    """True for a run folder with a checkpoint and run_case.py's record of a run or continuation that has
+    not finished (no `finished` marker, and no repro_case.json beside a run's partial record)."""
+    def has(name):
+        return os.path.exists(os.path.join(src, name))
+    if not has("checkpoint.bin") or has(finished):
+        return False
+    return (has("repro_case.partial.json") and not has("repro_case.json")) or has("repro_case.continuing.json")
+
+
+def save_in_progress(src, dst):
+    """Archives what resuming the run in `src` on another machine needs (module doc)."""
+    staged = dst + ".tmp"
+    shutil.rmtree(staged, ignore_errors=True)
+    os.makedirs(staged)
+    # The time of the checkpoint that is copied, read from the same open file (rbc-run replaces
+    # checkpoint.bin by a rename, so a newer one may appear while this runs).
+    with open(os.path.join(src, "checkpoint.bin"), "rb") as f, open(os.path.join(staged, "checkpoint.bin"), "wb") as g:
+        checkpoint_time = os.fstat(f.fileno()).st_mtime
+        shutil.copyfileobj(f, g)
+    for name in IN_PROGRESS_COPIED[1:]:
+        if os.path.exists(os.path.join(src, name)):
+            shutil.copyfile(os.path.join(src, name), os.path.join(staged, name))
+    if not os.path.exists(os.path.join(staged, "angles.csv")):
+        shutil.rmtree(staged)
+        fail("%s is in progress (it has a checkpoint) but has no angles.csv" % src)
+    frames = sorted(n for n in os.listdir(src) if MEMBRANE_FRAME.match(n))
+    for name in frames:
+        shutil.copyfile(os.path.join(src, name), os.path.join(staged, name))
+    utc = datetime.timezone.utc
+    rc.write_json_atomically(os.path.join(staged, IN_PROGRESS_RECORD), {
+        "checkpoint_mtime_s": checkpoint_time,
+        "checkpoint_written_utc": datetime.datetime.fromtimestamp(checkpoint_time, utc).strftime("%Y-%m-%d %H:%M:%S"),
+        "saved_utc": datetime.datetime.now(utc).strftime("%Y-%m-%d %H:%M:%S"),
+        "head_when_saved": rc.source_commit(), "membrane_frames": len(frames),
+        "not_kept": "the fluid series (fluid_*.vtu): fluid.pvd of the resumed run names files saved only "
+                    "on the machine where the run started"})
+    replace_dir(staged, dst)
+
+
+def restore_in_progress(src, dst):
+    """Puts a saved run in progress back into the empty or missing folder `dst`, with its checkpoint's time."""
+    record = rc.read_json(os.path.join(src, IN_PROGRESS_RECORD))
+    if record is None or "checkpoint_mtime_s" not in record:
+        fail("%s has no readable %s (save it again from the machine it runs on)" % (src, IN_PROGRESS_RECORD))
+    staged = dst + ".tmp"
+    shutil.rmtree(staged, ignore_errors=True)
+    shutil.copytree(src, staged)
+    os.remove(os.path.join(staged, IN_PROGRESS_RECORD))
+    t = float(record["checkpoint_mtime_s"])
+    os.utime(os.path.join(staged, "checkpoint.bin"), (t, t))
+    replace_dir(staged, dst)
+
+
 def save(a, m):
     runs = os.path.join(rc.tier_dir(a.root, a.tier), "runs")
     if not os.path.isdir(runs):
         fail("no run directory %s (run the tier first)" % runs)
     for what, build, archive, accepts, finished in collections(a, m):
-        saved = []
+        saved, in_progress = [], []
         names = sorted(os.listdir(build)) if os.path.isdir(build) else []
         for name in names:
             src = os.path.join(build, name)
-            if accepts(name) and os.path.exists(os.path.join(src, finished)):
+            if not accepts(name):
+                continue
+            if os.path.exists(os.path.join(src, finished)):
                 os.makedirs(archive, exist_ok=True)
                 if save_run(a, src, os.path.join(archive, name)):
                     saved.append(name)
+                    shutil.rmtree(os.path.join(in_progress_dir(archive), name), ignore_errors=True)  # superseded
+            elif is_in_progress(src, finished):
+                os.makedirs(in_progress_dir(archive), exist_ok=True)
+                save_in_progress(src, os.path.join(in_progress_dir(archive), name))
+                in_progress.append(name)
         print("archive_runs.py: saved %d %s(s) to %s: %s" % (len(saved), what, archive, ", ".join(saved) or "none"))
+        if in_progress:
+            print("archive_runs.py: saved %d %s(s) in progress to %s, to be resumed: %s"
+                  % (len(in_progress), what, in_progress_dir(archive), ", ".join(in_progress)))
 
 
 def restore(a, m):
     if not os.path.isdir(a.dest):
         fail("no archive %s" % a.dest)
     for what, build, archive, accepts, _ in collections(a, m):
-        if not os.path.isdir(archive):
-            continue  # no bisection or study run archived yet
-        restored, kept = [], []
-        for name in sorted(os.listdir(archive)):
-            src = os.path.join(archive, name)
-            if not os.path.isdir(src) or name.endswith((".tmp", ".old")):
-                continue
-            if not accepts(name):
-                fail("archived %s '%s' (%s) is not one of the tier's (%s)" % (what, name, src, rc.MANIFEST))
-            dst = os.path.join(build, name)
-            # Anything in the build tree's run folder (a finished run not yet analysed, a run in
-            # progress, a checkpoint to restart from) is newer than the archive: leave it alone.
-            if os.path.isdir(dst) and os.listdir(dst):
-                kept.append(name)
-                continue
-            os.makedirs(build, exist_ok=True)
-            staged = dst + ".tmp"
-            shutil.rmtree(staged, ignore_errors=True)
-            shutil.copytree(src, staged)
-            replace_dir(staged, dst)
-            restored.append(name)
-        print("archive_runs.py: restored %d %s(s) into %s: %s" % (len(restored), what, build, ", ".join(restored) or "none"))
-        if kept:
-            print("archive_runs.py: left %d %s(s) whose run folder is not empty: %s" % (len(kept), what, ", ".join(kept)))
+        # Runs in progress first: they are newer than a finished run of the same name (a continuation
+        # of it, or a rerun), and the finished one is then not restored over them.
+        resumable, _ = restore_folders(what, in_progress_dir(archive), build, accepts, restore_in_progress,
+                                       " in progress")
+        if resumable:
+            print("archive_runs.py: resume them with the ctest test or run_case.py call that started them")
+        restore_folders(what, archive, build, accepts, lambda src, dst: (shutil.copytree(src, dst + ".tmp"),
+                                                                       replace_dir(dst + ".tmp", dst)))
+
+
+def restore_folders(what, archive, build, accepts, put, kind=""):
+    """put(src, dst) for every archived folder of `archive` whose run folder under `build` is missing or
+    empty; returns the names restored and those left alone."""
+    if not os.path.isdir(archive):
+        return [], []  # nothing of this kind archived yet
+    restored, kept = [], []
+    for name in sorted(os.listdir(archive)):
+        src = os.path.join(archive, name)
+        if not os.path.isdir(src) or name.endswith((".tmp", ".old")):
+            continue
+        if not accepts(name):
+            fail("archived %s '%s' (%s) is not one of the tier's (%s)" % (what, name, src, rc.MANIFEST))
+        dst = os.path.join(build, name)
+        # Anything in the build tree's run folder (a finished run not yet analysed, a run in
+        # progress, a checkpoint to restart from) is newer than the archive: leave it alone.
+        if os.path.isdir(dst) and os.listdir(dst):
+            kept.append(name)
+            continue
+        os.makedirs(build, exist_ok=True)
+        shutil.rmtree(dst + ".tmp", ignore_errors=True)
+        put(src, dst)
+        restored.append(name)
+    if restored or not kind:
+        print("archive_runs.py: restored %d %s(s)%s into %s: %s" % (len(restored), what, kind, build,
+                                                                 ", ".join(restored) or "none"))
+    if kept:
+        print("archive_runs.py: left %d %s(s)%s whose run folder is not empty: %s" % (len(kept), what, kind,
+                                                                                   ", ".join(kept)))
+    return restored, kept
 
 
 def main():

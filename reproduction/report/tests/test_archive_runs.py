@@ -7,10 +7,16 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(os.path.dirname(HERE), "archive_runs.py")
+FIGURES = os.path.join(os.path.dirname(os.path.dirname(HERE)), "figures")
+sys.path.insert(0, FIGURES)
+sys.path.insert(0, os.path.join(FIGURES, "tests"))
+import fake_executables  # noqa: E402
+import repro_common as rc  # noqa: E402
 COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perimeter_m", "stretch_energy_J_per_m",
            "inner_particles_outside", "inner_density_mean_deviation", "inner_density_max_deviation",
            "transmural_pressure_Pa", "dt_s"]
@@ -155,6 +161,71 @@ class ArchiveRuns(unittest.TestCase):
         r = run("restore", "--root", fresh_root, "--dest", self.archive)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("angles.csv", os.listdir(os.path.join(fresh_root, "full", "studies", "uniform_ca0.5_courant0.5")))
+
+    def run_case(self, root, bin_dir, case, interrupt=False):
+        env = dict(os.environ, FAKE_INTERRUPT="1") if interrupt else None
+        return subprocess.run([sys.executable, os.path.join(FIGURES, "run_case.py"), "--root", root, "--bin-dir",
+                               bin_dir, "--tier", "full", "--case", case], capture_output=True, text=True, env=env)
+
+    def test_a_run_in_progress_is_resumed_on_another_machine_with_its_time_counted(self):
+        case = "alpha1_ca0.5"
+        write_run(self.root, case, summary={"motion": "tumbling", "note": "an older finished run"})
+        self.assertEqual(run("save", "--root", self.root, "--dest", self.archive).returncode, 0)
+        # Machine 1: the run is interrupted after a checkpoint written 100 s after it started.
+        first, bin1 = fake_executables.fake_tree(os.path.join(self.tmp.name, "machine1"), case)
+        self.assertEqual(self.run_case(first, bin1, case, interrupt=True).returncode, 143)
+        d = rc.run_dir(first, "full", case)
+        started = rc.read_json(os.path.join(d, "repro_case.partial.json"))["attempt_started"]
+        os.utime(os.path.join(d, "checkpoint.bin"), (started + 100, started + 100))
+        for name, text in (("angles.csv", ",".join(COLUMNS) + "\n" + ",".join(["0"] * len(COLUMNS)) + "\n"), ("membrane_00000.vtp", "m"), ("fluid_00000.vtu", "f")):
+            with open(os.path.join(d, name), "w") as f:
+                f.write(text)
+        r = run("save", "--root", first, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("in progress", r.stdout)
+        kept = os.path.join(self.tmp.name, "archive_in_progress", case)
+        self.assertEqual(sorted(os.listdir(kept)), ["angles.csv", "checkpoint.bin", "in_progress.json",
+                                                    "membrane_00000.vtp", "repro_case.partial.json"])
+        # A git checkout gives every file the time of the checkout.
+        for name in os.listdir(kept):
+            os.utime(os.path.join(kept, name))
+        # Machine 2: restore puts the run in progress back, not the older finished run, and resumes it.
+        second, bin2 = fake_executables.fake_tree(os.path.join(self.tmp.name, "machine2"), case)
+        r = run("restore", "--root", second, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        d2 = rc.run_dir(second, "full", case)
+        self.assertNotIn("summary.json", os.listdir(d2))
+        self.assertNotIn("in_progress.json", os.listdir(d2))
+        self.assertAlmostEqual(os.path.getmtime(os.path.join(d2, "checkpoint.bin")), started + 100, places=3)
+        r = self.run_case(second, bin2, case)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("resuming the interrupted run", r.stdout)
+        meta = rc.read_json(os.path.join(d2, "repro_case.json"))
+        self.assertAlmostEqual(meta["resumed"]["earlier_wall_time_s_to_last_checkpoint"], 100, places=2)
+        self.assertEqual(meta["resumed"]["attempts"], 2)
+        # Once finished (and analysed) and saved, the copy in progress is dropped.
+        with open(os.path.join(d2, "summary.json"), "w") as f:
+            json.dump({"motion": "rotational-oscillation"}, f)
+        r = run("save", "--root", second, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertFalse(os.path.exists(kept))
+        self.assertEqual(json.load(open(os.path.join(self.archive, case, "summary.json")))["motion"],
+                         "rotational-oscillation")
+
+    def test_a_folder_with_only_a_checkpoint_is_not_saved_as_in_progress(self):
+        d = write_run(self.root, "alpha1_ca5")
+        os.remove(os.path.join(d, "summary.json"))
+        open(os.path.join(d, "checkpoint.bin"), "w").close()  # a finished run's repro_case.json, no partial record
+        r = run("save", "--root", self.root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "archive_in_progress")))
+        with open(os.path.join(d, "repro_case.continuing.json"), "w") as f:
+            json.dump({"attempts": 1, "attempt_started": time.time()}, f)
+        os.remove(os.path.join(d, "angles.csv"))
+        r = run("save", "--root", self.root, "--dest", self.archive)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("no angles.csv", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "archive_in_progress", "alpha1_ca5")))
 
     def test_bad_input_names_the_value(self):
         r = run("save", "--root", os.path.join(self.tmp.name, "nowhere"), "--dest", self.archive)
