@@ -139,6 +139,37 @@ def bisection_section(a, fdir):
             "|---|---|---|---|---|"] + rows + ["", MODES_LEGEND, ""]
 
 
+def progress_of(run):
+    """'gamma_t G of E (checkpoint of YYYY-MM-DD HH:MM UTC)' for a run folder in progress or interrupted (a
+    checkpoint and run_case.py's record of it), else None. G is the last whole row of angles.csv, which
+    may be ahead of the checkpoint that a resumed run restarts from."""
+    record = rc.read_json(os.path.join(run, "repro_case.partial.json")) or rc.read_json(
+        os.path.join(run, "repro_case.continuing.json"))
+    checkpoint, angles = os.path.join(run, "checkpoint.bin"), os.path.join(run, "angles.csv")
+    if record is None or not os.path.exists(checkpoint) or not os.path.exists(angles):
+        return None
+    with open(angles, "rb") as f:
+        f.seek(max(0, os.path.getsize(angles) - 4096))
+        tail = f.read().decode("utf-8", "replace")
+    lines = tail.splitlines()
+    if lines and not tail.endswith("\n"):
+        lines.pop()  # half-written
+    with open(angles) as f:
+        header = f.readline().strip().split(",")
+    gamma_t = "?"
+    for line in reversed(lines):
+        fields = line.split(",")
+        if len(fields) == len(header) and "gamma_t" in header:
+            try:
+                gamma_t = "%.1f" % float(fields[header.index("gamma_t")])
+            except ValueError:
+                continue
+            break
+    end = (record.get("set") or {}).get("end_gamma_t", "?")
+    written = datetime.datetime.fromtimestamp(os.path.getmtime(checkpoint), datetime.timezone.utc)
+    return "gamma_t %s of %s (checkpoint of %s UTC)" % (gamma_t, end, written.strftime("%Y-%m-%d %H:%M"))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--root", required=True)
@@ -166,6 +197,12 @@ def main():
     done = sorted({c for c in runs if os.path.exists(os.path.join(rc.run_dir(a.root, a.tier, c), "summary.json"))})
     L.append("Runs with a summary: %d of the tier's %d cases%s." % (len(done), len(set(runs)), (" (" + ", ".join(done) + ")") if done else ""))
     L.append("")
+    going = [(c, progress_of(rc.run_dir(a.root, a.tier, c))) for c in sorted(set(runs) - set(done))]
+    going = ["%s at %s" % (c, g) for c, g in going if g]
+    if going:
+        L.append("In progress or interrupted, to be resumed (`archive_runs.py` carries them between machines): %s."
+                 % "; ".join(going))
+        L.append("")
     archived = []
     for c in done:
         meta = rc.read_json(os.path.join(rc.run_dir(a.root, a.tier, c), "repro_case.json")) or {}

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """make_report.py's study table names every key a study run's effective case file changes, not
 only its --set list: a run made by a binary with other defaults (session 11's pressure-gauge
-studies) must not read as the tier's settings."""
+studies) must not read as the tier's settings. A run in progress is reported with how far it got."""
 import os
 import sys
 import tempfile
@@ -44,6 +44,21 @@ class CaseFileChanges(unittest.TestCase):
                                                        make_report.effective_case(tier), {}),
                          ["shifting_beta = 0"])
         self.assertEqual(make_report.effective_case(os.path.join(self.tmp.name, "none")), {})
+
+
+class Progress(unittest.TestCase):
+    def test_a_run_in_progress_reports_its_last_whole_row_and_end(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            run = os.path.join(tmp, "run")
+            os.makedirs(run)
+            self.assertIsNone(make_report.progress_of(run))
+            with open(os.path.join(run, "angles.csv"), "w") as f:
+                f.write("t_s,gamma_t,phi_LA_rad\n0.1,100.5,0.2\n0.2,201.25,0.3\n0.3,30")  # last row half-written
+            open(os.path.join(run, "checkpoint.bin"), "w").close()
+            self.assertIsNone(make_report.progress_of(run))  # no run_case.py record: not a run in progress
+            with open(os.path.join(run, "repro_case.partial.json"), "w") as f:
+                f.write('{"set": {"end_gamma_t": 300}}')
+            self.assertRegex(make_report.progress_of(run), r"^gamma_t 201.2 of 300 \(checkpoint of 20")
 
 
 if __name__ == "__main__":
