@@ -13,8 +13,8 @@ longer than one working session can be completed over several, and its report re
           A run still in progress or interrupted (a checkpoint.bin and run_case.py's
           repro_case.partial.json or repro_case.continuing.json, no finished result) is saved
           whole enough to be resumed on another machine, into DEST_in_progress/NAME/ (and
-          fig5_runs_in_progress, studies_in_progress): its checkpoint, its full angles.csv (a
-          resumed run must be analysed on the whole series), run.log, case.toml, run_case.py's
+          fig5_runs_in_progress, studies_in_progress): its checkpoint, its full angles.csv (gzipped;
+          a resumed run must be analysed on the whole series), run.log, case.toml, run_case.py's
           records and the membrane series (membrane_*.vtp); not the fluid series, which is too
           large to keep (a resumed run's fluid.pvd then names fluid_*.vtu files that only the
           machine it started on had). in_progress.json records when the checkpoint was written,
@@ -42,6 +42,7 @@ bad input (a missing root or archive, an unknown tier), naming the path or value
 import argparse
 import csv
 import datetime
+import gzip
 import os
 import re
 import shutil
@@ -59,6 +60,7 @@ COPIED = ["summary.json", "motion_segments.json", "case.toml", "run.log"]
 # (rbc-run --restart truncates angles.csv back to the checkpoint's length).
 IN_PROGRESS_COPIED = ["checkpoint.bin", "repro_case.partial.json", "repro_case.continuing.json", "repro_case.json",
                       "case.toml", "run.log", "angles.csv"]
+GZIPPED = "angles.csv"  # a x4 run's full series is ~3 MB at gamma_t 300; gzip -9 makes it a third
 IN_PROGRESS_RECORD = "in_progress.json"
 MEMBRANE_FRAME = re.compile(r"^membrane_[0-9]+\.vtp$")
 
@@ -175,9 +177,14 @@ def save_in_progress(src, dst):
         checkpoint_time = os.fstat(f.fileno()).st_mtime
         shutil.copyfileobj(f, g)
     for name in IN_PROGRESS_COPIED[1:]:
-        if os.path.exists(os.path.join(src, name)):
+        if not os.path.exists(os.path.join(src, name)):
+            continue
+        if name == GZIPPED:
+            with open(os.path.join(src, name), "rb") as f, gzip.open(os.path.join(staged, name + ".gz"), "wb", 9) as g:
+                shutil.copyfileobj(f, g)
+        else:
             shutil.copyfile(os.path.join(src, name), os.path.join(staged, name))
-    if not os.path.exists(os.path.join(staged, "angles.csv")):
+    if not os.path.exists(os.path.join(staged, GZIPPED + ".gz")):
         shutil.rmtree(staged)
         fail("%s is in progress (it has a checkpoint) but has no angles.csv" % src)
     frames = sorted(n for n in os.listdir(src) if MEMBRANE_FRAME.match(n))
@@ -203,6 +210,10 @@ def restore_in_progress(src, dst):
     shutil.rmtree(staged, ignore_errors=True)
     shutil.copytree(src, staged)
     os.remove(os.path.join(staged, IN_PROGRESS_RECORD))
+    packed = os.path.join(staged, GZIPPED + ".gz")
+    with gzip.open(packed, "rb") as f, open(os.path.join(staged, GZIPPED), "wb") as g:
+        shutil.copyfileobj(f, g)
+    os.remove(packed)
     t = float(record["checkpoint_mtime_s"])
     os.utime(os.path.join(staged, "checkpoint.bin"), (t, t))
     replace_dir(staged, dst)

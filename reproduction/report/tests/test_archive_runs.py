@@ -184,7 +184,7 @@ class ArchiveRuns(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("in progress", r.stdout)
         kept = os.path.join(self.tmp.name, "archive_in_progress", case)
-        self.assertEqual(sorted(os.listdir(kept)), ["angles.csv", "checkpoint.bin", "in_progress.json",
+        self.assertEqual(sorted(os.listdir(kept)), ["angles.csv.gz", "checkpoint.bin", "in_progress.json",
                                                     "membrane_00000.vtp", "repro_case.partial.json"])
         # A git checkout gives every file the time of the checkout.
         for name in os.listdir(kept):
@@ -196,6 +196,8 @@ class ArchiveRuns(unittest.TestCase):
         d2 = rc.run_dir(second, "full", case)
         self.assertNotIn("summary.json", os.listdir(d2))
         self.assertNotIn("in_progress.json", os.listdir(d2))
+        with open(os.path.join(d, "angles.csv")) as a1, open(os.path.join(d2, "angles.csv")) as a2:
+            self.assertEqual(a1.read(), a2.read())  # the whole series, unpacked
         self.assertAlmostEqual(os.path.getmtime(os.path.join(d2, "checkpoint.bin")), started + 100, places=3)
         r = self.run_case(second, bin2, case)
         self.assertEqual(r.returncode, 0, r.stderr)
