@@ -22,6 +22,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(HERE), "figures"))
 import repro_common as rc  # noqa: E402
 from figure_verdicts import load_references  # noqa: E402
 from window_metrics import window_metrics  # noqa: E402
+import archive_runs  # noqa: E402  (its definition of a run in progress)
 
 STUDY_WINDOW = (30.0, 80.0)  # gamma_t window of the study table (every study run covers it)
 
@@ -143,11 +144,11 @@ def progress_of(run):
     """'gamma_t G of E (checkpoint of YYYY-MM-DD HH:MM UTC)' for a run folder in progress or interrupted (a
     checkpoint and run_case.py's record of it), else None. G is the last whole row of angles.csv, which
     may be ahead of the checkpoint that a resumed run restarts from."""
-    record = rc.read_json(os.path.join(run, "repro_case.partial.json")) or rc.read_json(
-        os.path.join(run, "repro_case.continuing.json"))
     checkpoint, angles = os.path.join(run, "checkpoint.bin"), os.path.join(run, "angles.csv")
-    if record is None or not os.path.exists(checkpoint) or not os.path.exists(angles):
+    if not archive_runs.is_in_progress(run, "summary.json") or not os.path.exists(angles):
         return None
+    record = rc.read_json(os.path.join(run, "repro_case.partial.json")) or rc.read_json(
+        os.path.join(run, "repro_case.continuing.json")) or {}
     with open(angles, "rb") as f:
         f.seek(max(0, os.path.getsize(angles) - 4096))
         tail = f.read().decode("utf-8", "replace")
@@ -157,9 +158,9 @@ def progress_of(run):
     with open(angles) as f:
         header = f.readline().strip().split(",")
     gamma_t = "?"
-    for line in reversed(lines):
+    for line in reversed(lines if "gamma_t" in header else []):
         fields = line.split(",")
-        if len(fields) == len(header) and "gamma_t" in header:
+        if len(fields) == len(header):
             try:
                 gamma_t = "%.1f" % float(fields[header.index("gamma_t")])
             except ValueError:
