@@ -151,13 +151,16 @@ RUN_SOURCES = ["solver", "shape_prep", "reproduction", "CMakeLists.txt", ":!repr
 
 
 def source_fingerprint():
-    """A hash of the content of the run sources as they are on disk (committed or not), or None
-    without git. Two runs with the same fingerprint were made from the same code, so a run
-    interrupted under one fingerprint may be resumed under it (run_case.py) and no other."""
+    """A hash of the content of the run sources as they are on disk (committed or not), tests and
+    Markdown documents left out, or None without git. Two runs with the same fingerprint were made
+    from the same code, so a run interrupted under one fingerprint may be resumed under it
+    (run_case.py) and no other."""
     try:
         files = subprocess.check_output(["git", "-C", SOURCE_ROOT, "ls-files", "-z", "--cached", "--others",
                                          "--exclude-standard", "--"] + RUN_SOURCES
-                                        + [":!*/tests/*", ":!*__pycache__*"],  # tests do not change a run either
+                                        # tests and documents do not change a run either (a README
+                                        # edit once cost a 2.5 h x4 run its resume)
+                                        + [":!*/tests/*", ":!*__pycache__*", ":!*.md"],
                                         stderr=subprocess.DEVNULL).split(b"\0")
     except (OSError, subprocess.CalledProcessError):
         return None

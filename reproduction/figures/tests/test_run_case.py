@@ -221,5 +221,32 @@ class RunCase(unittest.TestCase):
         self.assertFalse(os.path.exists(self.run_dir))
 
 
+class SourceFingerprint(unittest.TestCase):
+    """The fingerprint follows the code a run is made from, not its tests or documents."""
+
+    def test_code_changes_it_and_documents_and_tests_do_not(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            for rel, text in (("solver/step.cpp", "int x;\n"), ("solver/README.md", "notes\n"),
+                              ("solver/tests/test_step.cpp", "int t;\n"), ("reproduction/report/make.py", "r\n")):
+                os.makedirs(os.path.join(tmp, os.path.dirname(rel)), exist_ok=True)
+                with open(os.path.join(tmp, rel), "w") as f:
+                    f.write(text)
+            subprocess.run(["git", "init", "-q", tmp], check=True)
+            saved = rc.SOURCE_ROOT
+            rc.SOURCE_ROOT = tmp
+            try:
+                before = rc.source_fingerprint()
+                self.assertIsNotNone(before)
+                for rel in ("solver/README.md", "solver/tests/test_step.cpp", "reproduction/report/make.py"):
+                    with open(os.path.join(tmp, rel), "a") as f:
+                        f.write("edited\n")
+                    self.assertEqual(rc.source_fingerprint(), before, rel)
+                with open(os.path.join(tmp, "solver/step.cpp"), "a") as f:
+                    f.write("int y;\n")
+                self.assertNotEqual(rc.source_fingerprint(), before)
+            finally:
+                rc.SOURCE_ROOT = saved
+
+
 if __name__ == "__main__":
     unittest.main()
