@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+
 namespace rbc::mps {
 
 /// The two wall planes and their prescribed velocities (bottom at y = 0, top at y = H).
@@ -26,6 +28,16 @@ struct ChannelWalls {
   /// Distance from y to the nearer wall plane, positive inside the fluid, negative beyond it.
   [[nodiscard]] double distance_into_fluid(double y_m) const {
     return below_middle(y_m) ? y_m - bottom_y_m : top_y_m - y_m;
+  }
+  /// No-slip factor of a pair of a mobile particle at y_mobile and a wall or dummy particle at
+  /// y_boundary (Morris, Fox & Zhu, JCP 136:214, 1997): the boundary particle takes the velocity
+  /// u_b = u_w - (d_b / d_f)(u_f - u_w) that puts zero slip on the wall plane, so the pair's
+  /// viscous term (u_b - u_f) becomes beta (u_w - u_f) with beta = 1 + d_b / d_f. d_f is floored at
+  /// floor_m (a mobile particle on the wall plane would divide by zero).
+  [[nodiscard]] double no_slip_factor(double y_mobile_m, double y_boundary_m, double floor_m) const {
+    const double d_f = std::max(floor_m, distance_into_fluid(y_mobile_m));
+    const double d_b = std::max(0.0, -distance_into_fluid(y_boundary_m));
+    return 1.0 + d_b / d_f;
   }
 };
 

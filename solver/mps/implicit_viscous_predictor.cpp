@@ -55,9 +55,7 @@ void ImplicitViscousPredictor::assemble(const Particles& p, const std::vector<Ne
       const int b = ui >= 0 ? pr.j : pr.i;
       const int uf = ui >= 0 ? ui : uj;
       const double yb = p.position_m(1, b);
-      const double d_f = std::max(floor, walls_.distance_into_fluid(p.position_m(1, f)));
-      const double d_b = std::max(0.0, -walls_.distance_into_fluid(yb));
-      const double beta = 1.0 + d_b / d_f;
+      const double beta = walls_.no_slip_factor(p.position_m(1, f), yb, floor);
       const double a = factor * p.viscosity_Pa_s[f] * w * beta;
       assembler_.add_diagonal(uf, a);
       wall_rhs_.col(uf) += a * walls_.velocity_near(yb);

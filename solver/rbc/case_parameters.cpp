@@ -158,6 +158,16 @@ std::vector<KeyInfo> make_table() {
                       "whether membrane particles count as neighbours in the shifting sum. true keeps fluid off "
                       "the membrane (false let 2 inner particles out by gamma_t = 2.1 at Ca_B = 0.05), but it "
                       "also retards the rotation of a stiff cell"});
+  t.push_back(KeyInfo{"wall_velocity", "-", KeyKind::text, &P::wall_velocity, 0, 0, false,
+                      {"prescribed", "no_slip_extrapolated"}, {}, true,
+                      "velocity a wall or dummy particle lends the viscous term of its fluid partner: "
+                      "\"prescribed\" (every wall layer at the wall speed, the archived full tier's model: the "
+                      "effective no-slip plane then lies beyond the wall plane, and plane Couette flow has a bulk "
+                      "shear rate 2.8 % under 2 u0/D at d0 = 0.4 um, 2.1 % at 0.2985 um and 1.4 % at 0.2 um, "
+                      "measured with the pressure level held quiet: verification/coupled/README.md) or "
+                      "\"no_slip_extrapolated\" (Morris, Fox & Zhu, JCP 136:214, 1997, per pair, as the MPS "
+                      "core's verified predictor: plane Couette within 0.05 %)"});
+  t.back().hashed_at_default = false; // added on 2026-12-21, after the archived runs' checkpoints
   // Run control
   t.push_back(real("end_gamma_t", "1", &P::end_gamma_t, 0.0, 1e7, true, "end of the run in shear strain gamma*t",
                    false));

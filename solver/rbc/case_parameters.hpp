@@ -53,6 +53,7 @@ struct CaseParameters {
   double shifting_beta = 0.1;
   double shifting_cap_over_d0 = 0.05;
   bool shifting_sees_membrane = true;
+  std::string wall_velocity = "prescribed"; ///< what a wall or dummy particle lends the viscous term
   // Run control and output
   double end_gamma_t = 200.0;
   double output_every_gamma_t = 1.0;
@@ -79,6 +80,9 @@ struct KeyInfo {
   std::string default_note;         ///< replaces the printed default (e.g. "derived from ca_b")
   bool affects_state = true;        ///< part of the case hash that guards restarts
   std::string description;
+  /// false for a key added after checkpoints existed: it enters the case hash only when it differs
+  /// from its default (the model those checkpoints ran), so they stay resumable.
+  bool hashed_at_default = true;
 };
 
 /// The table of every key, in the order they are printed.

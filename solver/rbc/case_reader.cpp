@@ -264,8 +264,10 @@ std::uint64_t case_hash(const CaseParameters& p) {
   auto mix = [&](const std::string& s) {
     for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
   };
+  const CaseParameters defaults;
   for (const auto& k : case_keys())
-    if (k.affects_state) mix(k.name + "=" + value_text(k, p) + ";");
+    if (k.affects_state && (k.hashed_at_default || value_text(k, p) != value_text(k, defaults)))
+      mix(k.name + "=" + value_text(k, p) + ";");
   return h;
 }
 

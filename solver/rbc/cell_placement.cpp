@@ -93,6 +93,52 @@ std::vector<Site> choose_fluid_sites(const CaseParameters& p, const Eigen::Matri
           " spacings from the membrane");
   return sites;
 }
+// The mobile particles of a placement, in the order they become particles.
+struct ParticleList {
+  std::vector<Eigen::Vector2d> pos;
+  std::vector<ParticleType> type;
+  std::vector<Phase> phase;
+  std::vector<double> mu;
+};
+
+// The particles of `list` followed by the wall and dummy rows (Fig. 1(c)): `wall_layers` rows below
+// y = 0 and above y = H at half-integer multiples of d0, the first pressure_wall_rows of each with a
+// pressure unknown, all moving at their wall's speed.
+mps::Particles with_walls(const CaseParameters& p, const Channel& channel, ParticleList& list,
+                          PlacementReport& report) {
+  auto& [pos, type, phase, mu] = list;
+  const double d0 = channel.d0_m;
+  const int nx = static_cast<int>(std::lround(channel.length_m / d0));
+  for (int layer = 0; layer < static_cast<int>(p.wall_layers); ++layer)
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < nx; ++i) {
+        const double y = side == 0 ? -(layer + 0.5) * d0 : channel.height_m + (layer + 0.5) * d0;
+        pos.emplace_back((i + 0.5) * d0, y);
+        const bool with_pressure = layer < pressure_wall_rows;
+        type.push_back(with_pressure ? ParticleType::wall : ParticleType::dummy);
+        phase.push_back(Phase::solid);
+        mu.push_back(p.mu_out_Pa_s);
+        ++(with_pressure ? report.wall : report.dummy);
+      }
+  const int n = static_cast<int>(pos.size());
+  mps::Particles q;
+  q.position_m.resize(2, n);
+  q.velocity_m_s.setZero(2, n);
+  q.pressure_Pa.setZero(n);
+  q.number_density.setZero(n);
+  q.density_kg_m3.setConstant(n, p.density_kg_m3);
+  q.viscosity_Pa_s.resize(n);
+  q.type = type;
+  q.phase = phase;
+  for (int k = 0; k < n; ++k) {
+    q.position_m.col(k) = pos[static_cast<std::size_t>(k)];
+    q.viscosity_Pa_s(k) = mu[static_cast<std::size_t>(k)];
+    if (type[static_cast<std::size_t>(k)] == ParticleType::wall || type[static_cast<std::size_t>(k)] == ParticleType::dummy)
+      q.velocity_m_s(0, k) = q.position_m(1, k) < 0 ? channel.bottom_wall_speed_m_s : channel.top_wall_speed_m_s;
+  }
+  return q;
+}
+
 } // namespace
 
 Channel make_channel(const CaseParameters& p) {
@@ -142,10 +188,8 @@ CoupledState place_cell(const CaseParameters& p, const Channel& channel, const m
   const std::vector<Site> sites = choose_fluid_sites(p, cell, area_m2, nx, ny, d0, report.inner_share);
 
   const double mu_out = p.mu_out_Pa_s, mu_in = mu_in_Pa_s(p);
-  std::vector<Eigen::Vector2d> pos;
-  std::vector<ParticleType> type;
-  std::vector<Phase> phase;
-  std::vector<double> mu;
+  ParticleList list;
+  auto& [pos, type, phase, mu] = list;
   report.closest_fluid_to_membrane_m = std::numeric_limits<double>::infinity();
   for (const Site& site : sites) {
     if (!site.kept) {
@@ -168,35 +212,29 @@ CoupledState place_cell(const CaseParameters& p, const Channel& channel, const m
     mu.push_back(0.5 * (mu_in + mu_out));
     ++report.membrane;
   }
-  for (int layer = 0; layer < static_cast<int>(p.wall_layers); ++layer)
-    for (int side = 0; side < 2; ++side)
-      for (int i = 0; i < nx; ++i) {
-        const double y = side == 0 ? -(layer + 0.5) * d0 : channel.height_m + (layer + 0.5) * d0;
-        pos.emplace_back((i + 0.5) * d0, y);
-        const bool with_pressure = layer < pressure_wall_rows;
-        type.push_back(with_pressure ? ParticleType::wall : ParticleType::dummy);
-        phase.push_back(Phase::solid);
-        mu.push_back(mu_out);
-        ++(with_pressure ? report.wall : report.dummy);
-      }
-  const int n = static_cast<int>(pos.size());
-  auto& q = s.particles;
-  q.position_m.resize(2, n);
-  q.velocity_m_s.setZero(2, n);
-  q.pressure_Pa.setZero(n);
-  q.number_density.setZero(n);
-  q.density_kg_m3.setConstant(n, p.density_kg_m3);
-  q.viscosity_Pa_s.resize(n);
-  q.type = type;
-  q.phase = phase;
-  for (int k = 0; k < n; ++k) {
-    q.position_m.col(k) = pos[static_cast<std::size_t>(k)];
-    q.viscosity_Pa_s(k) = mu[static_cast<std::size_t>(k)];
-    if (type[static_cast<std::size_t>(k)] == ParticleType::wall || type[static_cast<std::size_t>(k)] == ParticleType::dummy)
-      q.velocity_m_s(0, k) = q.position_m(1, k) < 0 ? channel.bottom_wall_speed_m_s : channel.top_wall_speed_m_s;
-  }
+  s.particles = with_walls(p, channel, list, report);
   s.area0_m2 = membrane::signed_area(cell);
   s.inner_count = report.inner;
+  return s;
+}
+
+CoupledState place_plain_channel(const CaseParameters& p, const Channel& channel, double inner_below_y_m) {
+  const double d0 = channel.d0_m;
+  const int nx = static_cast<int>(std::lround(channel.length_m / d0));
+  const int ny = static_cast<int>(std::lround(channel.height_m / d0));
+  ParticleList list;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector2d x((i + 0.5) * d0, (j + 0.5) * d0);
+      const bool inner = x.y() < inner_below_y_m;
+      list.pos.push_back(x);
+      list.type.push_back(ParticleType::fluid);
+      list.phase.push_back(inner ? Phase::inner : Phase::plasma);
+      list.mu.push_back(inner ? mu_in_Pa_s(p) : p.mu_out_Pa_s);
+    }
+  PlacementReport report;
+  CoupledState s;
+  s.particles = with_walls(p, channel, list, report);
   return s;
 }
 

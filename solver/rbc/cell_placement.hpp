@@ -43,4 +43,9 @@ MembraneModel make_membrane_model(const CaseParameters& p, const membrane::Shape
 CoupledState place_cell(const CaseParameters& p, const Channel& channel, const membrane::ShapeFile& shape,
                         PlacementReport& report);
 
+/// The channel with no cell, for verifying the coupled step on plane flows: lattice fluid between
+/// the walls, inner fluid (mu_in) below y = inner_below_y_m and plasma (mu_out) above, the same
+/// wall rows as place_cell, every particle at rest but the walls.
+CoupledState place_plain_channel(const CaseParameters& p, const Channel& channel, double inner_below_y_m);
+
 } // namespace rbc::coupled

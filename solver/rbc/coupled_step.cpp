@@ -7,6 +7,7 @@
 #include "solver/rbc/cell_measurement.hpp"
 #include "solver/rbc/implicit_springs.hpp"
 #include "solver/rbc/kept_preconditioner.hpp"
+#include "solver/mps/implicit_viscous_predictor.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <unsupported/Eigen/IterativeSolvers>
@@ -49,7 +50,12 @@ CoupledStep::CoupledStep(const CaseParameters& p, const Channel& channel, const 
     : p_(p), channel_(channel), model_(model),
       viscous_(mps::KernelConstants::from_square_lattice(p.d0_m, p.re_viscosity_over_d0)),
       pressure_(mps::KernelConstants::from_square_lattice(p.d0_m, p.re_pressure_over_d0)),
-      search_(std::max(viscous_.radius_m, pressure_.radius_m), channel.length_m) {}
+      search_(std::max(viscous_.radius_m, pressure_.radius_m), channel.length_m) {
+  walls_.bottom_y_m = 0.0;
+  walls_.top_y_m = channel.height_m;
+  walls_.bottom_velocity_m_s = Eigen::Vector2d(channel.bottom_wall_speed_m_s, 0.0);
+  walls_.top_velocity_m_s = Eigen::Vector2d(channel.top_wall_speed_m_s, 0.0);
+}
 
 double CoupledStep::time_step(const CoupledState& s) const {
   double umax = std::abs(p_.wall_speed_m_s);
@@ -83,9 +89,10 @@ void CoupledStep::find_neighbours(const CoupledState& s) {
   velocity_rows_ = next;
   for (int i = 0; i < n; ++i)
     if (carries_pressure(s.particles.type[static_cast<std::size_t>(i)])) pressure_index_[static_cast<std::size_t>(i)] = next++;
-  area_index_ = p_.area_constraint ? next++ : -1;
+  // A channel without a cell (the plain-flow verification) has no area row.
+  area_index_ = p_.area_constraint && !s.membrane.empty() ? next++ : -1;
   unknowns_ = next;
-  first_membrane_ = s.membrane.front();
+  first_membrane_ = s.membrane.empty() ? -1 : s.membrane.front();
 }
 
 void CoupledStep::compute_number_density(CoupledState& s, StepDiagnostics& d) const {
@@ -111,6 +118,7 @@ void CoupledStep::compute_number_density(CoupledState& s, StepDiagnostics& d) co
 
 Eigen::Matrix2Xd CoupledStep::membrane_forces(const CoupledState& s, std::vector<Triplet>& t, double dt) const {
   const Eigen::Matrix2Xd r = s.membrane_positions(channel_.length_m);
+  if (s.membrane.empty()) return r;
   membrane::Points gradient = membrane::Points::Zero(2, r.cols());
   membrane::add_gradient(model_.stretch, r, gradient); // Eq. (1)
   membrane::add_gradient(model_.bending, r, gradient); // Eqs. (2)/(5)
@@ -151,6 +159,8 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   const double c_grad = pressure_.gradient_factor();  // d/n0
   const double c_lap = pressure_.laplacian_factor();
   const double tau = p_.stabiliser_tau_over_viscous_time * rho * d0 * d0 / p_.mu_out_Pa_s;
+  const bool no_slip_walls = p_.wall_velocity == "no_slip_extrapolated";
+  const double wall_floor_m = mps::ViscousPredictorSettings{}.wall_distance_floor_over_d0 * d0;
   // Which momentum rows take the difference form g (p_j - p_ref(i)) instead of the adjoint's
   // g (p_i + p_j): none, all, or, for "adjoint_membrane_difference", the membrane's only. There the
   // fluid keeps the adjoint's background-pressure repulsion -p c grad(n), which holds its particle
@@ -190,7 +200,14 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
     const double wv = viscous_.weight(q.distance_m);
     if (wv > 0 && (vel(i) >= 0 || vel(j) >= 0)) {
       const double mi = P.viscosity_Pa_s(i), mj = P.viscosity_Pa_s(j);
-      const double a = c_visc * 2 * mi * mj / (mi + mj) * wv;
+      double a = c_visc * 2 * mi * mj / (mi + mj) * wv;
+      if (no_slip_walls && (vel(i) < 0 || vel(j) < 0)) {
+        // The wall or dummy particle b takes the velocity that puts no slip on the wall plane,
+        // and its mobile partner f's viscosity (the wall has none of its own).
+        const int f = vel(i) >= 0 ? i : j, b = vel(i) >= 0 ? j : i;
+        a = c_visc * P.viscosity_Pa_s(f) * wv *
+            walls_.no_slip_factor(P.position_m(1, f), P.position_m(1, b), wall_floor_m);
+      }
       for (int c = 0; c < 2; ++c) {
         if (vel(i) >= 0) {
           t.emplace_back(vel(i) + c, vel(i) + c, a);

@@ -16,12 +16,17 @@
 //                                    s = gamma (n - n0)/(n0 dt)
 //                                    a = grad(enclosed area)/d0^2, g = a.(A0 - A)/dt-row
 //
+// Wall and dummy particles lend L_mu either their prescribed velocity or, with wall_velocity =
+// "no_slip_extrapolated", the no-slip extrapolation of Morris, Fox & Zhu (JCP 136:214, 1997)
+// that the MPS core's predictor uses (mps::ChannelWalls::no_slip_factor).
+//
 // P, the area row's multiplier, is a uniform transmural pressure on the membrane [Pa]. After
 // the solve: a collision model (pairs closer than c d0 lose part of their approach velocity),
 // the explicit position update, and particle shifting of fluid particles (Xu, Stansby &
 // Laurence, JCP 228:6703, 2009), because the adjoint gradient has no short-range repulsion.
 #include "solver/rbc/case_parameters.hpp"
 #include "solver/rbc/coupled_state.hpp"
+#include "solver/mps/channel_lattice.hpp"
 #include "solver/mps/kernel.hpp"
 #include "solver/mps/neighbour_search.hpp"
 
@@ -122,6 +127,7 @@ private:
   Channel channel_;
   MembraneModel model_;
   mps::KernelConstants viscous_, pressure_; ///< n0 and lambda from the square lattice (MPS core)
+  mps::ChannelWalls walls_;                 ///< wall planes y = 0, H and their velocities
   mps::NeighbourSearch search_;             ///< cell list over the larger of the two radii
   std::vector<mps::NeighbourPair> pairs_;   ///< this step's pairs, sorted by (i, j)
   std::vector<mps::NeighbourPair> pair_scratch_; ///< work space of the counting sort (capacity kept)
@@ -133,7 +139,7 @@ private:
   std::unique_ptr<Factor> factor_;
   std::unique_ptr<BlockTriangularPreconditioner> block_; ///< coupled_preconditioner = "block_triangular"
   int unknowns_ = 0;
-  int first_membrane_ = 0;
+  int first_membrane_ = -1; ///< particle index of the first membrane particle (-1: no cell)
 };
 
 } // namespace rbc::coupled

@@ -42,3 +42,10 @@ if(RBC_PYTHON)
   set_tests_properties(coupled_conservation_full_drift_plot_shear PROPERTIES LABELS reproduction TIMEOUT 60
     FIXTURES_REQUIRED "coupled_full_ShearFlatNaturalStateCaB05To200;coupled_full_ShearAlpha35CaB5To200;coupled_full_ShearAlpha1CaB005To200")
 endif()
+
+# The coupled step on the plane flows of issue 4 (no cell): Couette at three resolutions with both
+# wall treatments and pressure levels, start-up Couette, two-layer Couette at mu' = 5 (~1 min).
+add_executable(test_coupled_plane_flows test_coupled_plane_flows.cpp)
+target_link_libraries(test_coupled_plane_flows PRIVATE rbc_coupled GTest::gtest GTest::gtest_main rbc_build_flags)
+add_test(NAME coupled_plane_flows COMMAND test_coupled_plane_flows)
+set_tests_properties(coupled_plane_flows PROPERTIES LABELS verification TIMEOUT 600)
