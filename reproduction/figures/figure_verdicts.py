@@ -316,7 +316,11 @@ def main():
                                                    json.dumps(v.get("ours")), v.get("detail", "")))
     print("%s (%s): %d verdicts, %d passed, %d failed (%d of them listed as known failures); plot %s" % (
         a.figure, a.tier, len(verdicts), len(verdicts) - n_fail, n_fail, n_fail - n_gate, plot_status))
-    sys.exit(1 if n_gate else 0)
+    # The figure's PNG is one of its results: a plot that failed fails the test too (after the
+    # verdicts and their JSON are written, so the numbers are not lost with it).
+    if plot_status.startswith("failed"):
+        print("figure_verdicts.py: %s plot %s" % (a.figure, plot_status), file=sys.stderr)
+    sys.exit(1 if n_gate or plot_status.startswith("failed") else 0)
 
 
 if __name__ == "__main__":

@@ -158,8 +158,8 @@ def source_fingerprint():
     try:
         files = subprocess.check_output(["git", "-C", SOURCE_ROOT, "ls-files", "-z", "--cached", "--others",
                                          "--exclude-standard", "--"] + RUN_SOURCES
-                                        # tests and documents do not change a run either (a README
-                                        # edit once cost a 2.5 h x4 run its resume)
+                                        # tests and documents do not change a run either (while they
+                                        # counted, carried x4 runs had to wait on README edits)
                                         + [":!*/tests/*", ":!*__pycache__*", ":!*.md"],
                                         stderr=subprocess.DEVNULL).split(b"\0")
     except (OSError, subprocess.CalledProcessError):

@@ -1,6 +1,7 @@
 # The Snakemake workflow, tested locally on the quick tier (label reproduction-quick):
-# a dry run of both tiers (the whole DAG resolves: every case file, shape and bisection), and a
-# real run of the cheapest figure (Fig. 6: shape + elastic force + verdict) with --cores 2.
+# a dry run of both tiers (the whole DAG resolves: every case file, shape and bisection), a real
+# run of the cheapest figure (Fig. 6: shape + elastic force + verdict) with --cores 2, and a real run
+# of one coupled case through the shape, run_case and analyze rules (the cheapest quick case).
 # It writes to its own results root so it never races the CTest fixture chains.
 find_program(RBC_SNAKEMAKE snakemake DOC "Debian's snakemake 7 (ci/install-deps)")
 set(sm_root ${PROJECT_BINARY_DIR}/reproduction-snakemake)
@@ -23,3 +24,8 @@ add_test(NAME repro.quick.snakemake.fig6
   COMMAND ${sm_cmd} --directory ${sm_root} --forceall ${sm_root}/quick/figures/fig6/verdicts.json
           --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root} tier=quick)
 set_tests_properties(repro.quick.snakemake.fig6 PROPERTIES LABELS "reproduction-quick;workflow;fig6" TIMEOUT 600)
+add_test(NAME repro.quick.snakemake.case
+  COMMAND ${sm_cmd} --directory ${sm_root}-case --forceall
+          ${sm_root}-case/quick/runs/uniform_theta0_0_ca0.5/summary.json
+          --config bin=$<TARGET_FILE_DIR:rbc-run> root=${sm_root}-case tier=quick)
+set_tests_properties(repro.quick.snakemake.case PROPERTIES LABELS "reproduction-quick;workflow" TIMEOUT 900)

@@ -179,6 +179,11 @@ std::vector<KeyInfo> make_table() {
                       false));
   t.push_back(real("progress_every_s", "s", &P::progress_every_s, 0.0, 1e6, true,
                    "wall-clock interval of progress lines", false));
+  t.push_back(real("area_drift_bound", "1", &P::area_drift_bound, 0.0, 1.0, true,
+                   "the run stops with an error when the enclosed area leaves A0 by more than this fraction "
+                   "(|A/A0 - 1|), as when a fluid particle crosses the membrane; 0.01 is the bound of the "
+                   "coupled verification tests; the largest drift of an archived run is 0.0014",
+                   false));
   return t;
 }
 

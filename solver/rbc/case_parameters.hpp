@@ -60,6 +60,7 @@ struct CaseParameters {
   double checkpoint_every_gamma_t = 10.0;
   long max_steps = 0;              ///< 0 = no limit
   double progress_every_s = 2.0;
+  double area_drift_bound = 0.01;  ///< the run stops with an error beyond this |A/A0 - 1|
 };
 
 /// What a key holds, for type checks and printing.
@@ -109,7 +110,8 @@ double shear_rate_1_s(const CaseParameters& p);
 /// Bending constant k_B [N]: k_b_N if given, else k_B = mu_out l_RBC² γ̇ / Ca_B. This is the
 /// mapping that reproduces the paper's runs (k_B = 2e-11 N at Ca_B = 5 to 2e-9 N at Ca_B = 0.05,
 /// γ̇ = 1000 1/s); the printed Ca_B = mu_out l_RBC² R_RBC γ̇ / (k_B l0) of Sec. II C, with
-/// R_RBC/l0 = 2.5/0.4 = 6.25, does not give those values.
+/// l0 = pi 6 um / 48 = 0.3927 um (the element length of the swollen 6 um circle, Appendix A), is
+/// R_RBC/l0 = 20/pi = 6.366 times larger and does not give those values (data_ref/capillary_number.json).
 double bending_constant_N(const CaseParameters& p);
 
 /// Ca_B implied by a bending constant, the inverse of the above.

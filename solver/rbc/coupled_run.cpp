@@ -17,6 +17,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -179,6 +180,7 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
   auto last_progress = wall0;
   const long step0 = s.step;
   double step_ms_sum = 0, solve_ms_sum = 0;
+  double largest_area_drift = 0; // |A/A0 - 1| over this attempt's steps, for the closing line
 
   auto measure = [&](const StepDiagnostics& d) {
     const Eigen::Matrix2Xd cell = s.membrane_positions(channel.length_m);
@@ -213,6 +215,7 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
     solve_ms_sum += d.solve_ms;
     const auto [row, side] = measure(d);
     const double area_drift = row.area_m2 / s.area0_m2 - 1;
+    largest_area_drift = std::max(largest_area_drift, std::abs(area_drift));
     if (s.time_s * rate >= next_output * p.output_every_gamma_t * (1 - 1e-12)) {
       out.write_snapshot(s, model, channel.length_m);
       ++next_output;
@@ -224,7 +227,7 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
       checkpoint();
     }
     const bool broken = side.inner_outside > 0 || side.plasma_inside > 0 || side.beyond_walls > 0 ||
-                        std::abs(area_drift) > 0.5;
+                        std::abs(area_drift) > p.area_drift_bound;
     const auto now = std::chrono::steady_clock::now();
     const double wall_s = std::chrono::duration<double>(now - wall0).count();
     const double steps_per_s = static_cast<double>(s.step - step0) / std::max(wall_s, 1e-9);
@@ -244,7 +247,8 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
       out.write_snapshot(s, model, channel.length_m);
       log.line("stopped: " + std::to_string(side.inner_outside) + " inner particles outside the membrane, " +
                std::to_string(side.plasma_inside) + " plasma particles inside, " + std::to_string(side.beyond_walls) +
-               " beyond the walls, area drift " + fixed(100 * area_drift, 3) + " % at step " + std::to_string(s.step));
+               " beyond the walls, area drift " + fixed(100 * area_drift, 3) + " % (area_drift_bound " +
+               fixed(100 * p.area_drift_bound, 3) + " %) at step " + std::to_string(s.step));
       throw NumericalError("membrane or wall penetration / area loss at step " + std::to_string(s.step) +
                            " (gamma_t " + fixed(row.gamma_t, 3) + "); see run.log");
     }
@@ -263,6 +267,10 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
            fixed(steps ? step_ms_sum / static_cast<double>(steps) : 0.0, 1) + " ms per step (" +
            fixed(steps ? solve_ms_sum / static_cast<double>(steps) : 0.0, 1) + " ms in the sparse solve), " +
            std::to_string(step.unknowns()) + " unknowns");
+  // Every step was checked (a failed check stops the run above), so these held throughout.
+  log.line("checks, steps of this attempt: largest area drift " + fixed(100 * largest_area_drift, 4) + " % of A0 (bound " +
+           fixed(100 * p.area_drift_bound, 3) + " %); in every step all " + std::to_string(s.inner_count) +
+           " inner particles inside the membrane, no plasma particle inside, no fluid particle beyond a wall");
   return 0;
 }
 

@@ -119,6 +119,27 @@ TEST(CoupledConservation, ShearUniformFlatNaturalStateCaB05) {
   EXPECT_LT(std::abs(perimeter.back() / perimeter.front() - 1), 0.01);
 }
 
+TEST(CoupledConservation, AreaDriftBeyondTheStatedBoundStopsTheRun) {
+  // The run checks the enclosed area every step against area_drift_bound (issue 5: "within a
+  // stated bound"). A bound far under the first steps' drift (~1e-5) must stop it with an error,
+  // and its log must name the key; the closing line of a run that ends reports the largest drift.
+  RunOptions o;
+  o.parameters = read_case(std::nullopt, {"ca_b=1", "max_steps=5", "area_drift_bound=1e-12"});
+  o.shape_file = RBC_SHAPE_FILE;
+  o.out_dir = std::filesystem::path(RBC_OUT_DIR) / "area_bound";
+  o.force = true;
+  std::ostringstream sink;
+  EXPECT_THROW(run_coupled(o, sink), rbc::NumericalError);
+  auto log_of = [](const std::filesystem::path& dir) {
+    std::ifstream in(dir / "run.log");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_NE(log_of(o.out_dir).find("area_drift_bound"), std::string::npos);
+  o.parameters = read_case(std::nullopt, {"ca_b=1", "max_steps=5"});
+  run_coupled(o, sink);
+  EXPECT_NE(log_of(o.out_dir).find("largest area drift"), std::string::npos);
+}
+
 TEST(CoupledRestart, ContinuesBitwiseIdentically) {
   // Run A: 20 steps straight. Run B: 10 steps, then --restart to the same end. angles.csv must
   // agree byte for byte (same thread count, refactorisations on fixed step numbers).

@@ -1,4 +1,4 @@
-# Runs rbc-run with bad input and checks: non-zero exit, the message names the problem
+# Runs rbc-run with bad input and checks: exit code 2 (InputError), the message names the problem
 # (EXPECT, a regular expression), and no result was written into the output directory.
 # -DRBC_RUN=... -DOUT=... -DEXPECT=... -DARGS="a|b|c" [-DPREPARE=existing|none]
 file(REMOVE_RECURSE ${OUT})
@@ -10,6 +10,11 @@ string(REPLACE "|" ";" ARGS "${ARGS}")
 execute_process(COMMAND ${RBC_RUN} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc EQUAL 0)
   message(FATAL_ERROR "rbc-run accepted bad input: ${ARGS}\n${out}${err}")
+endif()
+# 2 is the InputError code; anything else (a crash reads as text such as "Segmentation fault", an
+# abort as 134) is not a refusal.
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "rbc-run refused with exit code '${rc}', not 2 (bad input): ${ARGS}\n${out}${err}")
 endif()
 if(NOT "${err}" MATCHES "${EXPECT}")
   message(FATAL_ERROR "message does not match '${EXPECT}':\n${err}")

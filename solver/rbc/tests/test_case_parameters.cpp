@@ -52,9 +52,11 @@ TEST(CaseParameters, CapillaryNumberMappingReproducesThePapersSpringConstants) {
   p.ca_b = 0.05;
   EXPECT_NEAR(bending_constant_N(p) / 2.0e-9, 1.0, 1e-12);
   EXPECT_NEAR(capillary_number_from_k_b(p, 2.0e-9), 0.05, 1e-14);
-  // The formula as printed (with R_RBC = 2.5 um, l0 = 0.4 um) is 6.25 times larger at these k_B.
-  const double printed = printed_capillary_number(1e-3, 10e-6, 2.5e-6, 1000.0, 2.0e-11, 0.4e-6);
-  EXPECT_NEAR(printed, 31.25, 1e-9);
+  // The formula as printed (with R_RBC = 2.5 um and l0 = pi 6 um / 48 = 0.3927 um, the element
+  // length of the swollen circle) is R_RBC/l0 = 20/pi = 6.366 times larger at these k_B.
+  const double l0 = 3.14159265358979323846 * 6e-6 / 48;
+  const double printed = printed_capillary_number(1e-3, 10e-6, 2.5e-6, 1000.0, 2.0e-11, l0);
+  EXPECT_NEAR(printed, 5.0 * 20 / 3.14159265358979323846, 1e-9); // 31.83, as data_ref/capillary_number.json
   EXPECT_GT(std::abs(printed - 5.0), 1.0);
 }
 
