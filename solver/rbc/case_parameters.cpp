@@ -166,8 +166,8 @@ std::vector<KeyInfo> make_table() {
                       "shear rate 2.8 % under 2 u0/D at d0 = 0.4 um, 2.1 % at 0.2985 um and 1.4 % at 0.2 um, "
                       "measured with the pressure level held quiet: verification/coupled/README.md) or "
                       "\"no_slip_extrapolated\" (Morris, Fox & Zhu, JCP 136:214, 1997, per pair, as the MPS "
-                      "core's verified predictor: plane Couette within 0.05 %)"});
-  t.back().hashed_at_default = false; // added on 2026-12-21, after the archived runs' checkpoints
+                      "core's verified predictor: plane Couette within 0.06 %)"});
+  t.back().unhashed_value = "\"prescribed\""; // added on 2026-12-21, after the archived runs' checkpoints
   // Run control
   t.push_back(real("end_gamma_t", "1", &P::end_gamma_t, 0.0, 1e7, true, "end of the run in shear strain gamma*t",
                    false));

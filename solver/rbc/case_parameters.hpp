@@ -81,9 +81,10 @@ struct KeyInfo {
   std::string default_note;         ///< replaces the printed default (e.g. "derived from ca_b")
   bool affects_state = true;        ///< part of the case hash that guards restarts
   std::string description;
-  /// false for a key added after checkpoints existed: it enters the case hash only when it differs
-  /// from its default (the model those checkpoints ran), so they stay resumable.
-  bool hashed_at_default = true;
+  /// For a key added after checkpoints existed: the value (as the effective case file prints it)
+  /// those checkpoints ran with. The key enters the case hash only when it has another value, so they
+  /// stay resumable, and they stay refused under any other value even if the default changes.
+  std::string unhashed_value{};
 };
 
 /// The table of every key, in the order they are printed.

@@ -264,9 +264,8 @@ std::uint64_t case_hash(const CaseParameters& p) {
   auto mix = [&](const std::string& s) {
     for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
   };
-  const CaseParameters defaults;
   for (const auto& k : case_keys())
-    if (k.affects_state && (k.hashed_at_default || value_text(k, p) != value_text(k, defaults)))
+    if (k.affects_state && (k.unhashed_value.empty() || value_text(k, p) != k.unhashed_value))
       mix(k.name + "=" + value_text(k, p) + ";");
   return h;
 }

@@ -248,7 +248,7 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
       log.line("stopped: " + std::to_string(side.inner_outside) + " inner particles outside the membrane, " +
                std::to_string(side.plasma_inside) + " plasma particles inside, " + std::to_string(side.beyond_walls) +
                " beyond the walls, area drift " + fixed(100 * area_drift, 3) + " % (area_drift_bound " +
-               fixed(100 * p.area_drift_bound, 3) + " %) at step " + std::to_string(s.step));
+               sci(100 * p.area_drift_bound) + " %) at step " + std::to_string(s.step));
       throw NumericalError("membrane or wall penetration / area loss at step " + std::to_string(s.step) +
                            " (gamma_t " + fixed(row.gamma_t, 3) + "); see run.log");
     }
@@ -269,7 +269,7 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
            std::to_string(step.unknowns()) + " unknowns");
   // Every step was checked (a failed check stops the run above), so these held throughout.
   log.line("checks, steps of this attempt: largest area drift " + fixed(100 * largest_area_drift, 4) + " % of A0 (bound " +
-           fixed(100 * p.area_drift_bound, 3) + " %); in every step all " + std::to_string(s.inner_count) +
+           sci(100 * p.area_drift_bound) + " %); in every step all " + std::to_string(s.inner_count) +
            " inner particles inside the membrane, no plasma particle inside, no fluid particle beyond a wall");
   return 0;
 }

@@ -458,6 +458,7 @@ std::string PackingReport::text() const {
 }
 
 PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
+  require(!s.membrane.empty(), "initial packing needs a cell: it keeps each phase on its side of the membrane");
   PackingReport r;
   r.iterations = p_.shifting_beta > 0 ? iterations : 0; // the sweeps are shifting sweeps
   StepDiagnostics d;

@@ -6,12 +6,13 @@
 // What it found (2026-12-21; numbers in verification/coupled/README.md):
 //  - wall_velocity = "prescribed" (every wall layer at the wall speed, the archived full tier's
 //    model) puts the effective no-slip plane beyond the wall plane: the bulk shear rate of plane
-//    Couette flow is 2.9 % under 2 u0/D at the paper's d0 = 0.4 um, 2.2 % at 0.2985 um, 1.5 % at
+//    Couette flow is 2.8 % under 2 u0/D at the paper's d0 = 0.4 um, 2.1 % at 0.2985 um, 1.4 % at
 //    0.2 um. "no_slip_extrapolated" (Morris, Fox & Zhu 1997, the core's treatment) removes it.
 //  - with the default pressure_gauge_compressibility (2.5e-4) the pressure level is barely held:
 //    with the adjoint gradient it pushes the sliding lattice rows about, the plain shear flow
-//    carries cross-flow bursts of ~8-11 % of u0 and its bulk shear rate swings by 3-6 % from step
-//    to step at d0 = 0.4 um, and at 0.2 um the level runs away (tens of kPa). A level held near
+//    carries cross-flow bursts of 10-11 % of u0 and its bulk shear rate swings by 3-4 % from step
+//    to step at d0 = 0.4 and 0.2985 um, and at 0.2 um the level runs away (-441 Pa at the end of
+//    this test, tens of kPa in longer runs). A level held near
 //    zero (0.025) or a gradient that no level acts through ("difference") gives clean flows.
 //
 // Paper's fluid: rho = 1000 kg/m^3, mu_out = 1 mPa s, mu' = 5, walls at +-u0 = 1e-2 m/s, gap 20 um;
@@ -153,8 +154,8 @@ TEST(CoupledPlaneFlows, SteadyCouetteNoSlipWallsDifferenceGradient) {
 TEST(CoupledPlaneFlows, PrescribedWallSpeedLowersTheShearRate) {
   // With the level held quiet, the deficit is the wall treatment's alone. A 1-D reduction of the
   // MPS Laplacian on the lattice (rows at half-integer d0, r_e = 3.1 d0, 4 wall rows at the wall
-  // speed) predicts 0.9739, 0.9804 and 0.9868; the particles' own number density and pressure
-  // take a few tenths of a per cent more.
+  // speed) predicts 0.9739, 0.9804 and 0.9868; the particles measure 0.07-0.15 points less
+  // (0.9724, 0.9793, 0.9861 on 2026-12-21).
   const double predicted[] = {0.9739, 0.9804, 0.9868};
   const std::vector<std::string> sets = {"wall_velocity = \"prescribed\"", "pressure_gauge_compressibility = 0.025"};
   for (int k = 0; k < 3; ++k) {

@@ -120,6 +120,17 @@ TEST(CaseParameters, EffectiveCaseReadsBackIdentically) {
   EXPECT_EQ(effective_case_text(p), effective_case_text(q));
 }
 
+TEST(CaseParameters, HashOfTheDefaultsIsThatOfTheArchivedRunsCheckpoints) {
+  // Every checkpoint in reproduction/report/full/runs_in_progress was written under this hash (its
+  // case's keys on top of these defaults). A key added to the hash, or a changed default, changes
+  // it and makes those checkpoints unresumable: change this value only on purpose.
+  EXPECT_EQ(case_hash(CaseParameters{}), 2309193408029179188u) << "hash of the defaults";
+  // wall_velocity (added later) stays out of the hash at the value those runs had, and in it otherwise.
+  CaseParameters no_slip;
+  no_slip.wall_velocity = "no_slip_extrapolated";
+  EXPECT_NE(case_hash(no_slip), case_hash(CaseParameters{}));
+}
+
 TEST(CaseParameters, HashSeesPhysicsNotRunControl) {
   CaseParameters a, b;
   b.end_gamma_t = 400.0;
