@@ -6,6 +6,7 @@ add_library(rbc_analysis
   angle_unwrapping.cpp
   motion_metrics.cpp
   motion_segments.cpp
+  cell_deformation.cpp
   run_directory.cpp
   capillary_number.cpp
   periodic_interpolation.cpp
@@ -28,6 +29,7 @@ target_link_libraries(rbc-analyze PRIVATE rbc_analysis CLI11::CLI11 rbc_build_fl
 rbc_add_gtest(test_analysis LABEL unit TIMEOUT 60
   SOURCES tests/test_angle_series.cpp tests/test_motion_classification.cpp tests/test_motion_segments.cpp
           tests/test_capillary_number.cpp tests/test_elastic_resistance.cpp tests/test_shape_commands.cpp
+          tests/test_cell_deformation.cpp
   LIBRARIES rbc_analysis)
 
 # Verification of Sec. III D: F*_Max at the paper's simulated transitions on the relaxed shape

@@ -55,6 +55,10 @@ AngleSeries read_angle_series(const std::filesystem::path& csv_file) {
             c < header.size() ? std::string(trim(header[c])) : std::string("<missing>"), "'");
   }
 
+  std::size_t deformation_column = header.size(); // none
+  for (std::size_t c = required_columns.size(); c < header.size(); ++c)
+    if (trim(header[c]) == "taylor_deformation") deformation_column = c;
+
   AngleSeries series;
   std::array<std::vector<double>*, 4> targets = {&series.t_s, &series.gamma_t, &series.phi_LA_rad,
                                                  &series.phi_Mem_rad};
@@ -82,6 +86,15 @@ AngleSeries read_angle_series(const std::filesystem::path& csv_file) {
               where, ":", line_number, ":", c + 1, ": column '", required_columns[c],
               "' is not a finite number: '", std::string(text), "'");
       targets[c]->push_back(value);
+    }
+    if (deformation_column < header.size()) {
+      const std::string_view text = trim(fields[deformation_column]);
+      double d = -1.0;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), d);
+      require(ec == std::errc() && end == text.data() + text.size() && !text.empty() && d >= 0.0 && d < 1.0,
+              where, ":", line_number, ":", deformation_column + 1,
+              ": column 'taylor_deformation' is not a number in [0, 1): '", std::string(text), "'");
+      series.taylor_deformation.push_back(d);
     }
     const std::size_t n = series.size();
     for (std::size_t c = 2; c < 4; ++c) {

@@ -13,9 +13,6 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-/// x mapped into (−π/2, π/2], the convention of Fig. 1(d).
-double wrap_half_open(double x) { return x - pi * std::ceil((x - pi / 2) / pi); }
-
 CycleStatistic statistic(std::vector<double> values) {
   CycleStatistic s;
   s.per_cycle = std::move(values);
@@ -26,13 +23,6 @@ CycleStatistic statistic(std::vector<double> values) {
     for (double v : s.per_cycle) sum += (v - s.mean) * (v - s.mean);
     s.spread = std::sqrt(sum / (n - 1.0));
   }
-  return s;
-}
-
-CycleStatistic scaled(CycleStatistic s, double factor) {
-  s.mean *= factor;
-  s.spread *= std::abs(factor);
-  for (double& v : s.per_cycle) v *= factor;
   return s;
 }
 
@@ -128,6 +118,15 @@ std::string str(double v) {
 }
 
 } // namespace
+
+double wrap_half_open(double x) { return x - pi * std::ceil((x - pi / 2) / pi); }
+
+CycleStatistic scaled(CycleStatistic s, double factor) {
+  s.mean *= factor;
+  s.spread *= std::abs(factor);
+  for (double& v : s.per_cycle) v *= factor;
+  return s;
+}
 
 MotionSummary analyse_motion(const AngleSeries& series, const MotionSettings& settings) {
   MotionSummary out;

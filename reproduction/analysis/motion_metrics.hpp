@@ -59,6 +59,12 @@ struct MotionSummary {
   std::optional<CycleStatistic> Phi_OA_over_pi;
 };
 
+/// x mapped into (−π/2, π/2], the convention of Fig. 1(d).
+double wrap_half_open(double x);
+
+/// s with its mean, spread and per-cycle values multiplied by `factor` (e.g. 1/π).
+CycleStatistic scaled(CycleStatistic s, double factor);
+
 /// Classifies the motion and measures its periods and angles.
 /// Never guesses: anything the rules cannot decide is "undetermined" with the reason.
 MotionSummary analyse_motion(const AngleSeries& series, const MotionSettings& settings = {});

@@ -1,6 +1,7 @@
 #include "reproduction/analysis/run_directory.hpp"
 
 #include "reproduction/analysis/angle_series.hpp"
+#include "reproduction/analysis/cell_deformation.hpp"
 #include "solver/common/atomic_file.hpp"
 #include "solver/common/error.hpp"
 
@@ -46,6 +47,7 @@ RunAnalysis analyse_run_directory(const std::filesystem::path& run_dir, const Ru
   const AngleSeries series = read_angle_series(angles);
   result.summary = analyse_motion(series, options.motion);
   result.json = to_json(result.summary, options.motion);
+  result.json["taylor_deformation"] = to_json(measure_deformation(series, result.summary), result.summary);
   result.json["source"] = angles.string();
   result.json["samples"] = series.size();
   result.json["gamma_t_range"] = {series.gamma_t.empty() ? 0.0 : series.gamma_t.front(),

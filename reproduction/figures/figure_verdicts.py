@@ -177,9 +177,18 @@ class Figure:
                 if s.get("motion") == chk["among"]:
                     pts.append((meta["physical"]["Ca_B"], [dig(s, q) for q in [chk["quantity"]] + chk.get("also", [])]))
             pts.sort()
-            ok = len(pts) >= 2 and all(all(a > b for a, b in zip(p[1], q[1])) for p, q in zip(pts, pts[1:]))
+            direction = chk.get("direction", "decreasing_with_Ca_B")
+            if direction not in ("decreasing_with_Ca_B", "increasing_with_Ca_B"):
+                return dict(r, status="fail", paper=ref.get("text"), ours=None,
+                            detail="check %s: unknown direction '%s'" % (chk["id"], direction))
+            if any(v is None for _, vals in pts for v in vals):
+                return dict(r, status="fail", paper=ref.get("text"), ours=pts,
+                            detail="a quantity is null (run without it, or not measured for its motion)")
+            up = direction == "increasing_with_Ca_B"
+            ok = len(pts) >= 2 and all(all((b > a) if up else (a > b) for a, b in zip(p[1], q[1]))
+                                       for p, q in zip(pts, pts[1:]))
             return dict(r, paper=ref.get("text"), ours=pts, status="pass" if ok else "fail",
-                        detail="%d cases classified %s" % (len(pts), chk["among"]))
+                        detail="%d cases classified %s, %s" % (len(pts), chk["among"], direction.replace("_", " ")))
         return {"status": "fail", "detail": "unknown check kind " + kind}
 
     def judge_no_intermittency(self, chk, ref, r):

@@ -55,6 +55,8 @@ import repro_common as rc  # noqa: E402
 KEPT_COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perimeter_m",
                 "inner_particles_outside", "inner_density_mean_deviation", "inner_density_max_deviation",
                 "transmural_pressure_Pa"]
+# Kept where the run wrote them (rbc-run added taylor_deformation on 2026-12-21).
+OPTIONAL_COLUMNS = ["taylor_deformation"]
 COPIED = ["summary.json", "motion_segments.json", "case.toml", "run.log"]
 # What resuming a run needs, checkpoint first: the files after it only grow past what it records
 # (rbc-run --restart truncates angles.csv back to the checkpoint's length).
@@ -79,14 +81,15 @@ def thin_angles(src, dst, every):
     missing = [c for c in KEPT_COLUMNS if c not in header]
     if missing:
         fail("%s lacks the column(s) %s" % (src, ", ".join(missing)))
-    idx = [header.index(c) for c in KEPT_COLUMNS]
+    columns = KEPT_COLUMNS + [c for c in OPTIONAL_COLUMNS if c in header]
+    idx = [header.index(c) for c in columns]
     body = rows[1:]
     kept = body[::every]
     if body and kept[-1] is not body[-1]:
         kept.append(body[-1])  # the last record, so the plot ends where the run ended
     with open(dst, "w", newline="") as f:  # dst is inside the staged folder
         w = csv.writer(f)
-        w.writerow(KEPT_COLUMNS)
+        w.writerow(columns)
         for r in kept:
             w.writerow([r[i] for i in idx])
 

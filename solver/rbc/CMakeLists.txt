@@ -22,6 +22,7 @@ target_link_libraries(rbc-run PRIVATE rbc_coupled CLI11::CLI11 rbc_build_flags)
 rbc_add_gtest(test_rbc_case LABEL unit SOURCES tests/test_case_parameters.cpp LIBRARIES rbc_coupled
   tomlplusplus::tomlplusplus TIMEOUT 60)
 rbc_add_gtest(test_rbc_cell_setup LABEL unit SOURCES tests/test_cell_setup.cpp LIBRARIES rbc_coupled TIMEOUT 60)
+rbc_add_gtest(test_rbc_run_output LABEL unit SOURCES tests/test_run_output.cpp LIBRARIES rbc_coupled TIMEOUT 60)
 rbc_add_gtest(test_rbc_block_preconditioner LABEL unit SOURCES tests/test_block_preconditioner.cpp
   LIBRARIES rbc_coupled TIMEOUT 120)
 

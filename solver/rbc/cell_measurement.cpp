@@ -2,6 +2,9 @@
 
 #include "solver/membrane/polygon.hpp"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -40,6 +43,13 @@ Eigen::Matrix2d central_second_moment(const Eigen::Matrix2Xd& r) {
 double longitudinal_axis_angle(const Eigen::Matrix2Xd& r) {
   const Eigen::Matrix2d m = central_second_moment(r);
   return line_angle(0.5 * std::atan2(2 * m(0, 1), m(0, 0) - m(1, 1)));
+}
+
+double taylor_deformation(const Eigen::Matrix2Xd& r) {
+  const Eigen::Vector2d lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(central_second_moment(r)).eigenvalues();
+  // An ellipse's central second moments are pi a^3 b / 4 and pi a b^3 / 4: their ratio is (a/b)^2.
+  const double a = std::sqrt(std::max(lambda(1), 0.0)), b = std::sqrt(std::max(lambda(0), 0.0));
+  return (a - b) / (a + b);
 }
 
 double marker_angle(const Eigen::Matrix2Xd& r, int marker) {

@@ -1,7 +1,7 @@
 #pragma once
 // What is measured on the cell every step (Tsubota & Wada 2010, Sec. II C, Fig. 1(d)):
 // the inclination phi_LA of its longitudinal axis, the angle phi_Mem of a marker particle
-// about the centre of gravity, and the health checks (area, inner fluid on its side).
+// about the centre of gravity, the elongation D, and the health checks (area, inner fluid on its side).
 #include <Eigen/Core>
 
 #include <vector>
@@ -18,6 +18,13 @@ Eigen::Matrix2d central_second_moment(const Eigen::Matrix2Xd& r);
 /// phi_LA: direction of the largest spread of the area (eigenvector of the central second
 /// moment with the larger eigenvalue), in (-pi/2, pi/2].
 double longitudinal_axis_angle(const Eigen::Matrix2Xd& r);
+
+/// Taylor deformation parameter D = (a - b)/(a + b) of the ellipse with the polygon's central
+/// second moment (a, b its semi-axes, a/b = sqrt(lambda_max/lambda_min)): 0 for a circle, exact
+/// for an ellipse. The paper judges deformation by eye ("a more elongated RBC shape", Sec. III A;
+/// "compressed ... in the longitudinal direction", Sec. III B); D is the usual number for both
+/// (Taylor 1934; Keller & Skalak 1982), so the suite can check those statements.
+double taylor_deformation(const Eigen::Matrix2Xd& r);
 
 /// phi_Mem: angle between the x axis and the line from the area centroid to particle `marker`,
 /// in (-pi/2, pi/2].

@@ -173,6 +173,8 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
   log.line(placement.text());
   if (packing) log.line(packing->text());
   if (restart) log.line("restart from " + o.restart_dir->string() + " at step " + std::to_string(s.step));
+  if (!out.writes_deformation())
+    log.line("angles.csv was started without the taylor_deformation column: continued in that format");
 
   if (const std::string changed = install_stop_handlers(); !changed.empty()) log.line(changed);
   const bool tty = isatty(STDOUT_FILENO) == 1;
@@ -189,7 +191,8 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
                  membrane::signed_area(cell), membrane::perimeter(cell),
                  membrane::energy(model.stretch, cell), membrane::energy(model.bending, cell),
                  side.inner_outside, side.plasma_inside, side.beyond_walls, d.min_pair_distance_m,
-                 d.inner_density_mean_deviation, d.inner_density_max_deviation, d.transmural_pressure_Pa, d.dt_s};
+                 d.inner_density_mean_deviation, d.inner_density_max_deviation, d.transmural_pressure_Pa, d.dt_s,
+                 taylor_deformation(cell)};
     out.append_angles(row);
     return std::pair{row, side};
   };

@@ -58,6 +58,14 @@ RunOutput::RunOutput(std::filesystem::path dir, bool restart, std::uintmax_t ang
     : dir_(std::move(dir)), snapshots_(std::move(snapshots)) {
   const auto path = dir_ / "angles.csv";
   if (restart && std::filesystem::exists(path)) {
+    std::string header;
+    std::getline(std::ifstream(path), header);
+    require(header == angles_header || header == angles_header_without_deformation, path.string(),
+            ": header is not one rbc-run writes, cannot resume into it (found '", header, "')");
+    with_deformation_ = header == angles_header;
+    require(std::filesystem::file_size(path) >= angles_bytes, path.string(), " holds ",
+            std::filesystem::file_size(path), " bytes, fewer than the ", angles_bytes,
+            " the checkpoint records: it was changed after the checkpoint, cannot resume into it");
     std::filesystem::resize_file(path, angles_bytes); // drop rows written after the checkpoint
     angles_.open(path, std::ios::app);
   } else {
@@ -79,7 +87,9 @@ void RunOutput::append_angles(const AngleRow& r) {
           << r.perimeter_m << ',' << r.stretch_energy_J_per_m << ',' << r.bending_energy_J_per_m << ','
           << r.inner_particles_outside << ',' << r.plasma_particles_inside << ',' << r.fluid_beyond_walls << ','
           << r.min_pair_distance_m << ',' << r.inner_density_mean_deviation << ','
-          << r.inner_density_max_deviation << ',' << r.transmural_pressure_Pa << ',' << r.dt_s << '\n';
+          << r.inner_density_max_deviation << ',' << r.transmural_pressure_Pa << ',' << r.dt_s;
+  if (with_deformation_) angles_ << ',' << r.taylor_deformation;
+  angles_ << '\n';
   angles_.flush(); // a killed run keeps every completed step
 }
 

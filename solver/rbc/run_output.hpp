@@ -17,9 +17,17 @@ struct AngleRow {
   double t_s, gamma_t, phi_la_rad, phi_mem_rad, area_m2, perimeter_m, stretch_energy_J_per_m, bending_energy_J_per_m;
   int inner_particles_outside, plasma_particles_inside, fluid_beyond_walls;
   double min_pair_distance_m, inner_density_mean_deviation, inner_density_max_deviation, transmural_pressure_Pa, dt_s;
+  double taylor_deformation;
 };
 
 inline constexpr const char* angles_header =
+    "t_s,gamma_t,phi_LA_rad,phi_Mem_rad,area_m2,perimeter_m,stretch_energy_J_per_m,bending_energy_J_per_m,"
+    "inner_particles_outside,plasma_particles_inside,fluid_beyond_walls,min_pair_distance_m,"
+    "inner_density_mean_deviation,inner_density_max_deviation,transmural_pressure_Pa,dt_s,taylor_deformation";
+
+/// The header before taylor_deformation was added (2026-12-21). A run started then is resumed
+/// in its own format, without the column, so that one file never mixes the two.
+inline constexpr const char* angles_header_without_deformation =
     "t_s,gamma_t,phi_LA_rad,phi_Mem_rad,area_m2,perimeter_m,stretch_energy_J_per_m,bending_energy_J_per_m,"
     "inner_particles_outside,plasma_particles_inside,fluid_beyond_walls,min_pair_distance_m,"
     "inner_density_mean_deviation,inner_density_max_deviation,transmural_pressure_Pa,dt_s";
@@ -32,7 +40,9 @@ struct Snapshot {
 
 class RunOutput {
 public:
-  /// Opens (or, on restart, truncates to `angles_bytes` and reopens) angles.csv in `dir`.
+  /// Opens (or, on restart, truncates to `angles_bytes` and reopens) angles.csv in `dir`. On
+  /// restart the file's header decides the columns written: angles_header, or the older
+  /// angles_header_without_deformation; any other header is refused (InputError).
   RunOutput(std::filesystem::path dir, bool restart, std::uintmax_t angles_bytes,
             std::vector<Snapshot> snapshots);
 
@@ -42,12 +52,15 @@ public:
 
   [[nodiscard]] std::uintmax_t angles_bytes();
   [[nodiscard]] const std::vector<Snapshot>& snapshots() const { return snapshots_; }
+  /// False for a resumed run whose angles.csv predates the taylor_deformation column.
+  [[nodiscard]] bool writes_deformation() const { return with_deformation_; }
 
 private:
   void write_pvd(const std::string& name, const std::string& prefix) const;
   std::filesystem::path dir_;
   std::ofstream angles_;
   std::vector<Snapshot> snapshots_;
+  bool with_deformation_ = true;
 };
 
 } // namespace rbc::coupled

@@ -28,6 +28,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -214,7 +215,7 @@ template <typename Reader> std::size_t check_series(const fs::path& dir, const s
   return n;
 }
 
-/// angles.csv: the header and complete, finite rows of 16 columns. Returns the row count.
+/// angles.csv: the header and complete, finite rows of as many columns. Returns the row count.
 std::size_t check_angles(const fs::path& dir) {
   const std::string text = read_text(dir / "angles.csv");
   EXPECT_FALSE(text.empty());
@@ -223,6 +224,8 @@ std::size_t check_angles(const fs::path& dir) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line.rfind("t_s,gamma_t,phi_LA_rad,phi_Mem_rad,", 0), 0u) << line;
+  EXPECT_TRUE(line.ends_with(",dt_s,taylor_deformation")) << line;
+  const int header_columns = 1 + static_cast<int>(std::count(line.begin(), line.end(), ','));
   std::size_t rows = 0;
   double last_gamma_t = -1;
   while (std::getline(in, line)) {
@@ -239,7 +242,7 @@ std::size_t check_angles(const fs::path& dir) {
       }
       ++columns;
     }
-    EXPECT_EQ(columns, 16) << "row " << rows << ": " << line;
+    EXPECT_EQ(columns, header_columns) << "row " << rows << ": " << line;
     ++rows;
   }
   return rows;

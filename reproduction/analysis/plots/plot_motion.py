@@ -2,7 +2,8 @@
 """Angle plot (Figs. 2-3 style) and membrane snapshots with the marker for one run directory.
 
 usage: plot_motion.py RUN_DIR [SUMMARY_JSON]
-Writes RUN_DIR/angles.png and, if RUN_DIR/membrane.pvd exists, RUN_DIR/membrane_snapshots.png.
+Writes RUN_DIR/angles.png (with a second panel of the Taylor deformation D where angles.csv has
+the taylor_deformation column) and, if RUN_DIR/membrane.pvd exists, RUN_DIR/membrane_snapshots.png.
 Called by `rbc-analyze RUN_DIR` after summary.json is written; runs with Debian's /usr/bin/python3.
 """
 import json
@@ -17,12 +18,14 @@ import numpy as np  # noqa: E402
 
 
 def read_angles(path):
+    """t_s, gamma_t, phi_LA, phi_Mem and D (None if the run did not write taylor_deformation)."""
     with open(path) as f:
         header = f.readline().strip().split(",")
-    data = np.genfromtxt(path, delimiter=",", skip_header=1, usecols=(0, 1, 2, 3), ndmin=2)
     if header[:4] != ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad"]:
         raise SystemExit(f"{path}: unexpected header {header[:4]}")
-    return data[:, 0], data[:, 1], data[:, 2], data[:, 3]
+    columns = [0, 1, 2, 3] + ([header.index("taylor_deformation")] if "taylor_deformation" in header else [])
+    data = np.genfromtxt(path, delimiter=",", skip_header=1, usecols=columns, ndmin=2)
+    return data[:, 0], data[:, 1], data[:, 2], data[:, 3], (data[:, 4] if len(columns) > 4 else None)
 
 
 def broken_at_wraps(y, jump=0.5):
@@ -34,11 +37,17 @@ def broken_at_wraps(y, jump=0.5):
 
 
 def angle_plot(run_dir, summary):
-    t_s, gt, la, mem = read_angles(os.path.join(run_dir, "angles.csv"))
-    fig, ax = plt.subplots(figsize=(8, 3.2))
+    t_s, gt, la, mem, deformation = read_angles(os.path.join(run_dir, "angles.csv"))
+    if deformation is None:
+        fig, ax = plt.subplots(figsize=(8, 3.2))
+    else:
+        fig, (ax, ax_d) = plt.subplots(2, 1, figsize=(8, 4.8), sharex=True, height_ratios=[2, 1])
+        ax_d.plot(gt, deformation, color="tab:blue", lw=1.0)
+        ax_d.set_ylabel("D = (a-b)/(a+b)")
+        ax_d.grid(alpha=0.3)
     ax.plot(gt, broken_at_wraps(la / np.pi), color="k", lw=1.2, label=r"$\varphi_{LA}/\pi$")
     ax.plot(gt, broken_at_wraps(mem / np.pi), color="tab:red", lw=1.0, label=r"$\varphi_{Mem}/\pi$")
-    ax.set_xlabel(r"$\dot\gamma t$")
+    (ax if deformation is None else ax_d).set_xlabel(r"$\dot\gamma t$")
     ax.set_ylabel(r"$\varphi/\pi$")
     ax.set_ylim(-0.55, 0.55)
     ax.set_yticks([-0.5, -0.25, 0, 0.25, 0.5])
@@ -48,6 +57,8 @@ def angle_plot(run_dir, summary):
         start = summary.get("transient_discarded_gamma_t")
         if start:
             ax.axvspan(gt[0], start, color="0.9", zorder=0, label="discarded")
+            if deformation is not None:
+                ax_d.axvspan(gt[0], start, color="0.9", zorder=0)
         parts = [summary.get("motion", "?")]
         for key, fmt in (("gammaT_Mem", "{:.1f}"), ("gammaT_LA", "{:.1f}"), ("Phi_LA_over_pi", "{:.3f}"),
                          ("Phi_OA_over_pi", "{:.3f}")):

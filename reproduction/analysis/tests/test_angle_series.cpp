@@ -42,6 +42,21 @@ TEST(AngleSeries, ReadsTheFourLeadingColumnsAndToleratesMore) {
   EXPECT_DOUBLE_EQ(s.phi_Mem_rad[1], std::numbers::pi / 2);
 }
 
+TEST(AngleSeries, ReadsTheDeformationColumnWhereTheRunWroteIt) {
+  const auto without = write_csv("nodef", header + "0,0,0.1,-0.2,1e-11,ok\n");
+  EXPECT_TRUE(read_angle_series(without).taylor_deformation.empty());
+  fs::remove(without);
+  const std::string with = "t_s,gamma_t,phi_LA_rad,phi_Mem_rad,dt_s,taylor_deformation\n";
+  const auto p = write_csv("def", with + "0,0,0.1,-0.2,4e-5,0.41\n0.001,1,0.3,0.2,4e-5,0.43\n");
+  const auto s = read_angle_series(p);
+  fs::remove(p);
+  ASSERT_EQ(s.taylor_deformation.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.taylor_deformation[1], 0.43);
+  EXPECT_NE(error_of(write_csv("defbad", with + "0,0,0.1,-0.2,4e-5,1.2\n")).find(":2:6: column 'taylor_deformation' is not a number in [0, 1): '1.2'"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_csv("defnan", with + "0,0,0.1,-0.2,4e-5,x\n")).find("taylor_deformation"), std::string::npos);
+}
+
 TEST(AngleSeries, MalformedInputNamesFileLineAndColumn) {
   EXPECT_NE(error_of(write_csv("hdr", "t_s,gamma_t,phi_Mem_rad,phi_LA_rad\n0,0,0,0\n")).find(":1:3: header column 3 must be 'phi_LA_rad'"),
             std::string::npos);

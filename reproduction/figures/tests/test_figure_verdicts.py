@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """figure_verdicts.py's no_intermittency check on hand-written mode censuses: it passes only if
 every run has a census and none alternates (two or more switches between T and B); it names the
-runs that do, lists those with a single switch, and fails on a run without a census."""
+runs that do, lists those with a single switch, and fails on a run without a census. And the trend
+check on hand-written summaries: strict monotony in the stated direction over the cases of the
+stated class, a null quantity failing it."""
 import os
 import sys
 import tempfile
@@ -70,6 +72,54 @@ class NoIntermittency(unittest.TestCase):
         self.assertEqual(v["status"], "fail", v)
         self.assertIn("no motion_segments.json for alpha1_ca0.7", v["detail"])
         self.assertIn("undetermined for 1: alpha1_ca1", v["detail"])
+
+
+TREND = {"id": "test.trend", "figure": "fig3", "kind": "trend", "ref": "motion.alpha1.deformation_decreases_with_Ca_B",
+         "cases": ["alpha1_ca0.05", "alpha1_ca0.5", "alpha1_ca0.95", "alpha1_ca1"], "tiers": ["full"],
+         "quantity": "taylor_deformation.range", "among": "tumbling", "direction": "increasing_with_Ca_B"}
+
+
+class Trend(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.root = self.tmp.name
+        self.fig = Figure(self.root, "full", "fig3")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def run_with(self, case, ca_b, motion, deformation_range):
+        d = rc.run_dir(self.root, "full", case)
+        os.makedirs(d, exist_ok=True)
+        rc.write_json_atomically(os.path.join(d, "summary.json"), {
+            "motion": motion, "taylor_deformation": None if deformation_range is None else {"range": deformation_range}})
+        rc.write_json_atomically(os.path.join(d, "repro_case.json"), {"physical": {"Ca_B": ca_b}})
+
+    def judge(self, **change):
+        return self.fig.judge(dict(TREND, **change))
+
+    def test_rising_with_Ca_B_passes_only_the_increasing_direction(self):
+        self.run_with("alpha1_ca0.05", 0.05, "tumbling", 0.01)
+        self.run_with("alpha1_ca0.5", 0.5, "tumbling", 0.05)
+        self.run_with("alpha1_ca0.95", 0.95, "tumbling", 0.09)
+        self.run_with("alpha1_ca1", 1.0, "rotational-oscillation", 0.0)  # another class: left out
+        v = self.judge()
+        self.assertEqual(v["status"], "pass", v)
+        self.assertIn("3 cases classified tumbling", v["detail"])
+        self.assertEqual(self.judge(direction="decreasing_with_Ca_B")["status"], "fail")
+        self.assertEqual(self.judge(direction="sideways")["status"], "fail")
+
+    def test_a_non_monotonic_or_null_series_fails(self):
+        self.run_with("alpha1_ca0.05", 0.05, "tumbling", 0.01)
+        self.run_with("alpha1_ca0.5", 0.5, "tumbling", 0.10)
+        self.run_with("alpha1_ca0.95", 0.95, "tumbling", 0.09)
+        self.run_with("alpha1_ca1", 1.0, "tumbling", None)
+        self.assertEqual(self.judge(cases=TREND["cases"][:3])["status"], "fail")
+        self.run_with("alpha1_ca0.5", 0.5, "tumbling", 0.05)
+        self.assertEqual(self.judge(cases=TREND["cases"][:3])["status"], "pass")
+        v = self.judge()
+        self.assertEqual(v["status"], "fail", v)
+        self.assertIn("null", v["detail"])
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ COLUMNS = ["t_s", "gamma_t", "phi_LA_rad", "phi_Mem_rad", "area_m2", "perimeter_
            "transmural_pressure_Pa", "dt_s"]
 
 
-def write_run(root, case, rows=25, summary=None, commit="abc1234", folder=("runs",)):
+def write_run(root, case, rows=25, summary=None, commit="abc1234", folder=("runs",), columns=COLUMNS):
     d = os.path.join(root, "full", *folder, case)
     os.makedirs(d, exist_ok=True)
     with open(os.path.join(d, "summary.json"), "w") as f:
@@ -38,9 +38,9 @@ def write_run(root, case, rows=25, summary=None, commit="abc1234", folder=("runs
         f.write("ca_b = 0.5\n")
     with open(os.path.join(d, "angles.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(COLUMNS)
+        w.writerow(columns)
         for k in range(rows):
-            w.writerow([k * 4e-5, k * 0.04] + [k] * (len(COLUMNS) - 2))
+            w.writerow([k * 4e-5, k * 0.04] + [k] * (len(columns) - 2))
     return d
 
 
@@ -72,6 +72,17 @@ class ArchiveRuns(unittest.TestCase):
         meta = json.load(open(os.path.join(d, "repro_case.json")))
         self.assertEqual(meta["archived"]["commit"], "abc1234")
         self.assertEqual(meta["archived"]["angles_every_nth_row"], 10)
+
+    def test_the_deformation_column_is_kept_where_the_run_wrote_it(self):
+        write_run(self.root, "alpha1_ca5", rows=5)
+        write_run(self.root, "alpha1_ca1", rows=5, columns=COLUMNS + ["taylor_deformation"])
+        r = run("save", "--root", self.root, "--dest", self.archive, "--every", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for case, kept in (("alpha1_ca5", False), ("alpha1_ca1", True)):
+            with open(os.path.join(self.archive, case, "angles.csv")) as f:
+                rows = list(csv.reader(f))
+            self.assertEqual("taylor_deformation" in rows[0], kept, case)
+            self.assertTrue(all(len(row) == len(rows[0]) for row in rows), case)
 
     def test_last_row_not_duplicated_and_commit_fallback(self):
         write_run(self.root, "alpha1_ca5", rows=21, commit=None)

@@ -47,6 +47,21 @@ TEST(CellMeasurement, LongitudinalAxisOfRotatedEllipses) {
   }
 }
 
+TEST(CellMeasurement, TaylorDeformationOfEllipsesAndCircle) {
+  // Exact for an ellipse at any angle and place; a 48-gon's moments are those of the ellipse
+  // through its vertices to O(1/N^2), which moves D far less than the tolerance below.
+  for (double phi : {0.0, 0.4, -1.3, pi / 2}) {
+    EXPECT_NEAR(taylor_deformation(ellipse(3.8e-6, 1.3e-6, phi, 480, {1e-5, -2e-5})), (3.8 - 1.3) / (3.8 + 1.3), 1e-4)
+        << phi;
+    EXPECT_NEAR(taylor_deformation(ellipse(1.3e-6, 3.8e-6, phi, 480)), (3.8 - 1.3) / (3.8 + 1.3), 1e-4) << phi;
+  }
+  EXPECT_NEAR(taylor_deformation(ellipse(2e-6, 2e-6, 0.3, 48)), 0.0, 1e-12);
+  // A 4 x 2 rectangle: second moments 2*64/12 and 4*8/12, ratio 4, so a/b = 2 and D = 1/3.
+  Eigen::Matrix2Xd rect(2, 4);
+  rect << 0, 4, 4, 0, 0, 0, 2, 2;
+  EXPECT_NEAR(taylor_deformation(rect), 1.0 / 3.0, 1e-12);
+}
+
 TEST(CellMeasurement, SecondMomentOfRectangle) {
   Eigen::Matrix2Xd r(2, 4);
   r << 0, 4, 4, 0, 0, 0, 2, 2; // 4 x 2, counter-clockwise
