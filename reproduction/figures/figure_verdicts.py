@@ -174,7 +174,7 @@ class Figure:
                 s, meta = self.summary(c)
                 if s is None:
                     return dict(r, status="fail", paper=ref.get("text"), ours=None, detail="no summary for %s" % c)
-                if s.get("motion") == chk["among"]:
+                if chk["among"] == "any" or s.get("motion") == chk["among"]:
                     pts.append((meta["physical"]["Ca_B"], [dig(s, q) for q in [chk["quantity"]] + chk.get("also", [])]))
             pts.sort()
             direction = chk.get("direction", "decreasing_with_Ca_B")
@@ -188,7 +188,8 @@ class Figure:
             ok = len(pts) >= 2 and all(all((b > a) if up else (a > b) for a, b in zip(p[1], q[1]))
                                        for p, q in zip(pts, pts[1:]))
             return dict(r, paper=ref.get("text"), ours=pts, status="pass" if ok else "fail",
-                        detail="%d cases classified %s, %s" % (len(pts), chk["among"], direction.replace("_", " ")))
+                        detail="%d cases %s, %s" % (len(pts), "in all" if chk["among"] == "any" else "classified " + chk["among"],
+                                                    direction.replace("_", " ")))
         return {"status": "fail", "detail": "unknown check kind " + kind}
 
     def judge_no_intermittency(self, chk, ref, r):

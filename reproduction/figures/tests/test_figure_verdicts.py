@@ -108,6 +108,8 @@ class Trend(unittest.TestCase):
         self.assertIn("3 cases classified tumbling", v["detail"])
         self.assertEqual(self.judge(direction="decreasing_with_Ca_B")["status"], "fail")
         self.assertEqual(self.judge(direction="sideways")["status"], "fail")
+        self.assertEqual(self.judge(among="any")["status"], "fail")  # the oscillating case's 0.0 breaks the rise
+        self.assertIn("4 cases in all", self.judge(among="any")["detail"])
 
     def test_a_non_monotonic_or_null_series_fails(self):
         self.run_with("alpha1_ca0.05", 0.05, "tumbling", 0.01)
