@@ -38,13 +38,7 @@ std::optional<DeformationSummary> measure_deformation(const AngleSeries& series,
 
   DeformationSummary out;
   out.min = out.max = interpolate(t, D, ta);
-  double integral = 0.0;
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    const double a = std::max(t[k - 1], ta), b = std::min(t[k], tb);
-    if (b <= a) continue;
-    integral += 0.5 * (interpolate(t, D, a) + interpolate(t, D, b)) * (b - a);
-  }
-  out.mean = integral / (tb - ta);
+  out.mean = time_average(t, D, ta, tb, false);
   for (std::size_t k = 0; k < t.size(); ++k)
     if (t[k] >= ta && t[k] <= tb) {
       out.min = std::min(out.min, D[k]);

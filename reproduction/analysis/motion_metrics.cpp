@@ -26,8 +26,8 @@ CycleStatistic statistic(std::vector<double> values) {
   return s;
 }
 
-/// Time average over [a, b] of the piecewise-linear curve through the samples. With `wrapped`,
-/// the average is of the curve mapped into (−π/2, π/2]: segments are split where it jumps.
+} // namespace
+
 double time_average(const std::vector<double>& t, const std::vector<double>& u, double a, double b,
                     bool wrapped) {
   std::vector<double> pt{a};
@@ -63,6 +63,8 @@ double time_average(const std::vector<double>& t, const std::vector<double>& u, 
   }
   return integral / (b - a);
 }
+
+namespace {
 
 /// Centred moving average over a time window of the given width (all samples within ±width/2).
 std::vector<double> moving_time_average(const std::vector<double>& t, const std::vector<double>& u,

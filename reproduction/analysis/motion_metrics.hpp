@@ -62,6 +62,10 @@ struct MotionSummary {
 /// x mapped into (−π/2, π/2], the convention of Fig. 1(d).
 double wrap_half_open(double x);
 
+/// Time average over [a, b] of the piecewise-linear curve through the samples (t, u). With
+/// `wrapped`, the average is of the curve mapped into (−π/2, π/2]: segments are split where it jumps.
+double time_average(const std::vector<double>& t, const std::vector<double>& u, double a, double b, bool wrapped);
+
 /// s with its mean, spread and per-cycle values multiplied by `factor` (e.g. 1/π).
 CycleStatistic scaled(CycleStatistic s, double factor);
 
