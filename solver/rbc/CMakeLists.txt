@@ -58,6 +58,8 @@ rbc_cli_failure(nan_value "'viscosity_ratio'.*not finite" ARGS ${S} --set viscos
 rbc_cli_failure(zero_end "'end_gamma_t'.*out of range" ARGS ${S} --set end_gamma_t=0 --out @OUT@)
 rbc_cli_failure(bad_natural_state "'natural_state'.*flat" ARGS ${S} --set natural_state=flat --out @OUT@)
 rbc_cli_failure(exclusive_keys "mutually exclusive" ARGS ${S} --set ca_b=1 --set k_b_N=1e-10 --out @OUT@)
+rbc_cli_failure(key_without_effect "'alpha' = 2 has no effect with natural_state = .uniform." ARGS ${S}
+  --set natural_state=uniform --set alpha=2 --out @OUT@)
 rbc_cli_failure(missing_shape "shape" ARGS --shape ${RBC_CLI_DIR}/no_such_shape.csv --out @OUT@)
 rbc_cli_failure(clockwise_shape "clockwise" ARGS --shape ${RBC_CLI_DIR}/clockwise.csv --out @OUT@)
 rbc_cli_failure(no_shape_option "--shape is required" ARGS --out @OUT@)

@@ -162,6 +162,23 @@ void apply_override(const std::string& text, CaseParameters& p, std::set<std::st
   given.insert(k.name);
 }
 
+/// A key set away from its default where the chosen model never reads it would be a silent
+/// no-op (a sweep over alpha at natural_state = "uniform" would run one case many times). The
+/// default value itself is accepted: the effective case file echoes every key and is read back.
+void refuse_keys_without_effect(const CaseParameters& p) {
+  const CaseParameters defaults;
+  require(p.natural_state != "uniform" || p.alpha == defaults.alpha, "case key 'alpha' = ", shortest(p.alpha),
+          " has no effect with natural_state = \"uniform\" (alpha scales the shape file's reference angles, "
+          "Eq. (5)): remove it, or use natural_state = \"shape\"");
+  require(p.natural_state != "shape" || p.theta0_uniform_rad == defaults.theta0_uniform_rad,
+          "case key 'theta0_uniform_rad' = ", shortest(p.theta0_uniform_rad),
+          " has no effect with natural_state = \"shape\" (the reference angles come from the shape file): "
+          "remove it, or use natural_state = \"uniform\"");
+  require(p.coupled_preconditioner != "ldlt" || p.schur_beta == defaults.schur_beta, "case key 'schur_beta' = ",
+          shortest(p.schur_beta), " has no effect with coupled_preconditioner = \"ldlt\" (it scales the Schur "
+          "approximation of \"block_triangular\"): remove it, or use coupled_preconditioner = \"block_triangular\"");
+}
+
 /// Cross-key rules: exclusive pairs, and sizes that make a channel at all.
 void resolve(CaseParameters& p, const std::set<std::string>& given) {
   require(!(given.count("ca_b") && given.count("k_b_N")),
@@ -181,6 +198,7 @@ void resolve(CaseParameters& p, const std::set<std::string>& given) {
   require(static_cast<double>(p.wall_layers) * p.d0_m >= p.re_viscosity_over_d0 * p.d0_m - 1e-12 * p.d0_m,
           "case key 'wall_layers' = ", p.wall_layers, " is thinner than the viscous radius re_viscosity_over_d0 = ",
           p.re_viscosity_over_d0);
+  refuse_keys_without_effect(p);
 }
 
 CaseParameters read_table(const std::optional<toml::table>& table, const std::string& where,

@@ -107,13 +107,25 @@ TEST(CaseParameters, ExclusivePairsRefused) {
 TEST(CaseParameters, OverrideWithoutEqualsRefused) { expect_error("", {"alpha"}, {"--set", "alpha"}); }
 
 TEST(CaseParameters, OverridesApplyAfterFile) {
-  const CaseParameters p = read_case_text("alpha = 2.0\n", "t", {"alpha=3.5", "natural_state=uniform"});
-  EXPECT_DOUBLE_EQ(p.alpha, 3.5);
+  const CaseParameters p = read_case_text("alpha = 2.0\nnatural_state = \"shape\"\n", "t",
+                                          {"alpha=3.5", "natural_state=uniform", "alpha=1"});
+  EXPECT_DOUBLE_EQ(p.alpha, 1.0) << "the last --set of a key wins";
   EXPECT_EQ(p.natural_state, "uniform");
 }
 
+TEST(CaseParameters, KeysWithoutEffectRefused) {
+  expect_error("natural_state = \"uniform\"\nalpha = 2\n", {}, {"'alpha' = 2", "no effect", "uniform"});
+  expect_error("", {"alpha=0.5", "natural_state=uniform"}, {"'alpha' = 0.5", "no effect"});
+  expect_error("theta0_uniform_rad = 0.1\n", {}, {"'theta0_uniform_rad' = 0.1", "no effect", "shape"});
+  expect_error("", {"coupled_preconditioner=ldlt", "schur_beta=2"}, {"'schur_beta' = 2", "no effect", "ldlt"});
+  // The default value is no request: the effective case file echoes every key.
+  EXPECT_NO_THROW(read_case_text("natural_state = \"uniform\"\nalpha = 1.0\n", "t"));
+  EXPECT_NO_THROW(read_case_text("theta0_uniform_rad = 0.0\n", "t"));
+  EXPECT_NO_THROW(read_case_text("alpha = 0.3\n", "t", {"theta0_uniform_rad=0.2", "natural_state=uniform", "alpha=1"}));
+}
+
 TEST(CaseParameters, EffectiveCaseReadsBackIdentically) {
-  const CaseParameters p = read_case_text("k_b_N = 2e-9\nalpha = 0.37\nnatural_state = \"uniform\"\n", "t");
+  const CaseParameters p = read_case_text("k_b_N = 2e-9\ntheta0_uniform_rad = 0.37\nnatural_state = \"uniform\"\n", "t");
   const CaseParameters q = read_case_text(effective_case_text(p), "effective");
   EXPECT_EQ(case_hash(p), case_hash(q));
   EXPECT_DOUBLE_EQ(bending_constant_N(q), 2e-9);
