@@ -3,8 +3,10 @@
 // (Courant 1): the canonical case (Ca_B = 1, alpha = 1) and the stiffest one (Ca_B = 0.05).
 // Issue 5's target: the canonical case to gamma t = 200 (5,000 steps) in <= 60 s, i.e.
 // <= 12 ms per step. Counters: sparse factorisations and GMRES iterations per step. The
-// initial packing (part of every run) is done before the timed steps.
-#include "solver/membrane/shape_file.hpp"
+// initial packing (part of every run) is done before the timed steps. The cell is the one the
+// runs use: the biconcave shape of Appendix A (48 particles), relaxed by shape_prep in memory
+// exactly as rbc-shape does (0.4 s, once).
+#include "shape_prep/shape_preparation.hpp"
 #include "solver/rbc/case_reader.hpp"
 #include "solver/rbc/cell_placement.hpp"
 #include "solver/rbc/coupled_step.hpp"
@@ -14,9 +16,15 @@
 using namespace rbc::coupled;
 
 namespace {
+const rbc::membrane::ShapeFile& biconcave_shape() {
+  static const rbc::membrane::ShapeFile shape =
+      rbc::shape_prep::ShapePreparation(rbc::shape_prep::ShapeParameters{}).compute().shape;
+  return shape;
+}
+
 void coupled_step(benchmark::State& bench, const std::vector<std::string>& set) {
   const CaseParameters p = read_case(std::nullopt, set);
-  const auto shape = rbc::membrane::read_shape_file(RBC_BENCH_SHAPE);
+  const auto& shape = biconcave_shape();
   const Channel channel = make_channel(p);
   const MembraneModel model = make_membrane_model(p, shape);
   PlacementReport report;
