@@ -101,7 +101,7 @@ foreach(tier IN LISTS REPRO_TIERS)
       endforeach()
     endif()
     if(NOT needed)
-      continue()  # e.g. Figs. 4, 7, 8 in the quick tier: no case that supports their claims
+      continue()  # a figure with no case in this tier has nothing to judge
     endif()
     add_test(NAME repro.${tier}.${fig}.verdict
       COMMAND ${RBC_PYTHON} ${REPRO_SCRIPTS}/figure_verdicts.py --root ${REPRO_ROOT} --tier ${tier} --figure ${fig})

@@ -58,18 +58,22 @@ def shape_path(root, tier, particles):
     return os.path.join(root, tier, "shapes", "n%d" % particles, "shape.csv")
 
 
-def resolution(manifest, tier, case_keys):
-    """d0, membrane particle count N and the scale s = l0/l0_ref for one case in one tier."""
+def resolution(manifest, tier, case_keys, tier_case=None):
+    """d0, membrane particle count N and the scale s = l0/l0_ref for one case in one tier.
+    The tier's spacing is the case's times the tier's resolution scale, unless the case's entry
+    for the tier (tier_case) names its own d0_m: the channel must hold a whole number of
+    spacings, which 2 x 0.2985 um (Fig. 8's x1.8 in the quick tier) does not."""
     ref = manifest["reference_resolution"]
     d0_case = float(case_keys.get("d0_m", ref["d0_m"]))
-    d0 = d0_case * manifest["tiers"][tier]["resolution_scale"]
+    d0 = float((tier_case or {}).get("d0_m", d0_case * manifest["tiers"][tier]["resolution_scale"]))
     particles = int(round(ref["membrane_particles"] * ref["d0_m"] / d0))
     scale = ref["membrane_particles"] / particles
     return d0, particles, scale, d0_case
 
 
 def particles_needed(manifest, tier, case_ids):
-    return sorted({resolution(manifest, tier, load_case_toml(manifest, c))[1] for c in case_ids})
+    return sorted({resolution(manifest, tier, load_case_toml(manifest, c), manifest["cases"][c].get(tier))[1]
+                   for c in case_ids})
 
 
 def parse_sets(sets_list):
@@ -107,7 +111,8 @@ def run_settings(manifest, tier, case_id, extra=None):
     keys = dict(load_case_toml(manifest, case_id))
     keys.update(extra or {})
     ref = manifest["reference_resolution"]
-    d0, particles, scale, d0_case = resolution(manifest, tier, keys)
+    tier_case = manifest["cases"][case_id].get(tier, {})
+    d0, particles, scale, d0_case = resolution(manifest, tier, keys, tier_case)
     sets = {}
     sets["d0_m"] = d0
     sets["ca_b"] = float(keys.get("ca_b", 1.0)) * scale
@@ -115,7 +120,6 @@ def run_settings(manifest, tier, case_id, extra=None):
     if keys.get("natural_state", "shape") == "uniform":
         sets["theta0_uniform_rad"] = float(keys.get("theta0_uniform_rad", 0.0)) * scale
     sets["dt_max_s"] = float(keys.get("dt_max_s", 4e-5)) * d0 / d0_case
-    tier_case = manifest["cases"][case_id].get(tier, {})
     if "end_gamma_t" in tier_case and "end_gamma_t" not in (extra or {}):  # an explicit --set wins
         sets["end_gamma_t"] = tier_case["end_gamma_t"]
     for k, v in (extra or {}).items():
@@ -126,7 +130,8 @@ def run_settings(manifest, tier, case_id, extra=None):
                              "theta0_uniform_over_pi": float(keys.get("theta0_uniform_rad", 0.0)) / math.pi,
                              "reynolds": float(keys.get("reynolds", 0.2)),
                              "viscosity_ratio": float(keys.get("viscosity_ratio", 5.0)),
-                             "particles_factor": (ref["d0_m"] / d0_case) ** 2,
+                             # particles relative to this tier's x1 case (the same spacing ratio squared)
+                             "particles_factor": (ref["d0_m"] * manifest["tiers"][tier]["resolution_scale"] / d0) ** 2,
                              "d0_m": d0, "membrane_particles": particles, "scale_l0": scale}
 
 

@@ -108,6 +108,26 @@ class RunSettings(unittest.TestCase):
         self.assertEqual(rc.run_settings(m, "full", "alpha1_ca0.5")[0]["end_gamma_t"], 300)
         self.assertEqual(rc.run_settings(m, "full", "alpha1_ca0.5", {"end_gamma_t": 2.0})[0]["end_gamma_t"], 2.0)
 
+    def test_a_tiers_own_spacing_replaces_the_scaled_one_and_rescales_the_springs(self):
+        m = rc.load_manifest()
+        # Fig. 8's x1.8 in the quick tier: 2 x 0.2985 um does not fit the 20 um channel a whole
+        # number of times, so the manifest gives 20 um / 34.
+        sets, n, phys = rc.run_settings(m, "quick", "particles_x1.8_ca5")
+        self.assertAlmostEqual(sets["d0_m"], 20e-6 / 34, delta=1e-20)
+        self.assertEqual(n, 33)  # round(48 * 0.4 / 0.588)
+        self.assertAlmostEqual(sets["ca_b"], 5.0 * 48 / 33)
+        self.assertAlmostEqual(sets["kl_over_kb"], 10.0 * (48 / 33) ** 2)
+        self.assertAlmostEqual(phys["particles_factor"], (0.8e-6 / (20e-6 / 34)) ** 2)  # against the tier's x1
+        self.assertEqual(rc.particles_needed(m, "quick", ["particles_x1.8_ca5"]), [33])
+        # Without the tier's own d0_m: the case's spacing times the tier's scale.
+        sets, n, phys = rc.run_settings(m, "full", "particles_x1.8_ca5")
+        self.assertAlmostEqual(sets["d0_m"], 20e-6 / 67, delta=1e-20)
+        self.assertEqual(n, 64)
+        self.assertAlmostEqual(phys["particles_factor"], (67 / 50) ** 2)
+        sets, n, _ = rc.run_settings(m, "quick", "alpha1_ca5")
+        self.assertAlmostEqual(sets["d0_m"], 0.8e-6, delta=1e-20)
+        self.assertEqual(n, 24)
+
 
 if __name__ == "__main__":
     unittest.main()
