@@ -106,6 +106,14 @@ std::vector<KeyInfo> make_table() {
   t.push_back(real("schur_beta", "1", &P::schur_beta, 0.0, 1e3, true,
                    "scale beta of the lumped Schur approximation C + beta diag(B diag(A)^-1 B^T) of "
                    "coupled_preconditioner = \"block_triangular\""));
+  t.push_back(real("coupled_gmres_tolerance", "1", &P::coupled_gmres_tolerance, 0.0, 1e-6, true,
+                   "relative tolerance at which GMRES stops on the preconditioned residual of the coupled "
+                   "velocity-pressure solve (Eigen's left-preconditioned GMRES: ||P^-1 r|| <= tol ||P^-1 b||); the "
+                   "true residual must also fall below 1e-6 ||b||, or the factors are renewed. 1e-11 is the "
+                   "accuracy of the sparse direct solve of the same system (~3e-11 true residual), so both "
+                   "preconditioners give the same velocities to solver precision; the cost per step against "
+                   "looser values is in solver/rbc/BENCHMARKS.md"));
+  t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // added on 2026-12-21, after the archived runs
   t.push_back(KeyInfo{"area_constraint", "-", KeyKind::boolean, &P::area_constraint, 0, 0, false, {}, {}, true,
                       "add the enclosed-area row to the velocity-pressure solve (its multiplier is the "
                       "transmural pressure)"});

@@ -42,6 +42,7 @@ struct CaseParameters {
   long refactor_every_steps = 10;
   std::string coupled_preconditioner = "block_triangular"; ///< GMRES preconditioner, block_preconditioner.hpp
   double schur_beta = 3.0;                                 ///< scale of the lumped Schur approximation
+  double coupled_gmres_tolerance = 1e-11;                  ///< GMRES stop on the preconditioned residual
   bool area_constraint = true;
   std::string spring_hessian = "gauss_newton"; ///< implicit spring stiffness, see implicit_springs.hpp
   double stabiliser_tau_over_viscous_time = 1.0; ///< tau in units of rho d0^2 / mu_out

@@ -293,10 +293,10 @@ constexpr double max_relative_residual = 1e-6;
 /// theta0 = 0, k_B = 2e-9 N), hence the second check.
 template <typename Kept>
 bool gmres_converged(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Kept* kept,
-                     int max_iterations, Eigen::VectorXd& x, StepDiagnostics& d) {
+                     int max_iterations, double tolerance, Eigen::VectorXd& x, StepDiagnostics& d) {
   Eigen::GMRES<Eigen::SparseMatrix<double>, KeptPreconditioner<Kept>> gmres;
   gmres.preconditioner().kept = kept;
-  gmres.setTolerance(1e-11);
+  gmres.setTolerance(tolerance);
   gmres.setMaxIterations(max_iterations);
   gmres.set_restart(max_iterations);
   gmres.compute(flipped);
@@ -336,12 +336,12 @@ bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& flip
   // refactorisation (velocity block + Schur approximation) costs ~60 ms, a tenth of the LDL^T's.
   constexpr int max_iterations = 150;
   if (block_ && block_->rows() == unknowns_ && !refactor_step &&
-      gmres_converged(flipped, b, block_.get(), max_iterations, x, d))
+      gmres_converged(flipped, b, block_.get(), max_iterations, p_.coupled_gmres_tolerance, x, d))
     return true;
   if (!block_) block_ = std::make_unique<BlockTriangularPreconditioner>();
   block_->compute(flipped, velocity_rows_, p_.schur_beta);
   ++d.factorisations;
-  return gmres_converged(flipped, b, block_.get(), max_iterations, x, d);
+  return gmres_converged(flipped, b, block_.get(), max_iterations, p_.coupled_gmres_tolerance, x, d);
 }
 
 void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, Eigen::VectorXd& x,
@@ -350,7 +350,7 @@ void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const E
   // (Vanderbei, SIAM J. Optim. 5:100, 1995). Between refactorisations GMRES solves the current
   // system with the kept factor as preconditioner (~18 iterations), and refactors if it fails.
   if (factor_ && factor_->rows() == unknowns_ && !refactor_step &&
-      gmres_converged(flipped, b, factor_.get(), 40, x, d))
+      gmres_converged(flipped, b, factor_.get(), 40, p_.coupled_gmres_tolerance, x, d))
     return;
   factor_ = std::make_unique<Factor>();
   // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
@@ -366,7 +366,7 @@ void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const E
   // With the difference gradient the matrix is not symmetric and the factor (of its lower
   // triangle: the adjoint system) only preconditions it.
   if (p_.pressure_gradient == "adjoint") x = factor_->solve(b);
-  else gmres_converged(flipped, b, factor_.get(), 150, x, d);
+  else gmres_converged(flipped, b, factor_.get(), 150, p_.coupled_gmres_tolerance, x, d);
 }
 
 int CoupledStep::apply_collisions(CoupledState& s) const {

@@ -54,6 +54,11 @@ BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1_ldlt, std::vector<std::stri
 BENCHMARK_CAPTURE(coupled_step, stiffest_ca0_05_alpha1_ldlt,
                   std::vector<std::string>{"ca_b=0.05", "coupled_preconditioner=ldlt"})
     ->Unit(benchmark::kMillisecond)->Iterations(40);
+// The canonical case at looser GMRES tolerances (coupled_gmres_tolerance, default 1e-11).
+BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1_tol1e_10, std::vector<std::string>{"coupled_gmres_tolerance=1e-10"})
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1_tol1e_9, std::vector<std::string>{"coupled_gmres_tolerance=1e-9"})
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
 // Issue 9's hard cases (residual membrane stress), at the same production step.
 BENCHMARK_CAPTURE(coupled_step, issue9_rest_theta0_0_kb2e_9,
                   std::vector<std::string>{"natural_state=uniform", "theta0_uniform_rad=0", "wall_speed_m_s=0",
