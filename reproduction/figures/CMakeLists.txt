@@ -8,7 +8,7 @@
 set(REPRO_ROOT ${PROJECT_BINARY_DIR}/reproduction-results)
 set(REPRO_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR})
 set(REPRO_MANIFEST ${PROJECT_SOURCE_DIR}/reproduction/cases/manifest.json)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${REPRO_MANIFEST}
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${REPRO_MANIFEST} ${PROJECT_SOURCE_DIR}/data_ref/figures.json
   ${REPRO_SCRIPTS}/manifest_to_cmake.py ${REPRO_SCRIPTS}/repro_common.py)
 execute_process(COMMAND ${RBC_PYTHON} ${REPRO_SCRIPTS}/manifest_to_cmake.py ${CMAKE_CURRENT_BINARY_DIR}/repro_cases.cmake
   RESULT_VARIABLE repro_manifest_result)
@@ -95,10 +95,13 @@ foreach(tier IN LISTS REPRO_TIERS)
       set(needed ${fig6_fixtures})
     elseif(fig STREQUAL "fig5")
       set(needed ${fig5_fixtures})
-      # fig5.no_intermittency also reads the mode census of the alpha = 1 cases of Figs. 3-4.
-      foreach(case IN LISTS REPRO_${tier}_fig4_CASES)
-        list(APPEND needed repro_${tier}_analyze_${case})
-      endforeach()
+      # fig5.no_intermittency (in the tiers that have it) also reads the mode census of the
+      # alpha = 1 cases of Figs. 3-4.
+      if(REPRO_${tier}_FIG5_READS_FIG4)
+        foreach(case IN LISTS REPRO_${tier}_fig4_CASES)
+          list(APPEND needed repro_${tier}_analyze_${case})
+        endforeach()
+      endif()
     endif()
     if(NOT needed)
       continue()  # a figure with no case in this tier has nothing to judge

@@ -14,7 +14,12 @@ def main():
     lines = ["# generated from %s by %s" % (rc.MANIFEST, os.path.basename(__file__))]
     lines.append("set(REPRO_TIERS %s)" % " ".join(m["tiers"]))
     lines.append("set(REPRO_FIGURES %s)" % " ".join(m["figures"]))
+    checks = rc.read_json(os.path.join(rc.DATA_REF, "figures.json"))["checks"]
     for tier, t in m["tiers"].items():
+        # fig5.no_intermittency reads the mode census of Fig. 4's alpha = 1 runs: only a tier
+        # that has the check makes the Fig. 5 verdict wait for them (the Snakefile does the same).
+        census = any(c["kind"] == "no_intermittency" and tier in c["tiers"] for c in checks)
+        lines.append("set(REPRO_%s_FIG5_READS_FIG4 %s)" % (tier, "TRUE" if census else "FALSE"))
         cases = []
         for fig, spec in m["figures"].items():
             fc = spec["runs"].get(tier, [])

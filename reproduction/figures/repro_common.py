@@ -112,7 +112,10 @@ def run_settings(manifest, tier, case_id, extra=None):
     keys.update(extra or {})
     ref = manifest["reference_resolution"]
     tier_case = manifest["cases"][case_id].get(tier, {})
-    d0, particles, scale, d0_case = resolution(manifest, tier, keys, tier_case)
+    # An explicit --set d0_m is the case's spacing (scaled by the tier), so it also wins over a
+    # tier's own d0_m instead of being dropped.
+    d0, particles, scale, d0_case = resolution(manifest, tier, keys,
+                                               tier_case if "d0_m" not in (extra or {}) else None)
     sets = {}
     sets["d0_m"] = d0
     sets["ca_b"] = float(keys.get("ca_b", 1.0)) * scale

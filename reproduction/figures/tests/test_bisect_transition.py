@@ -124,6 +124,10 @@ class RunSettings(unittest.TestCase):
         self.assertAlmostEqual(sets["d0_m"], 20e-6 / 67, delta=1e-20)
         self.assertEqual(n, 64)
         self.assertAlmostEqual(phys["particles_factor"], (67 / 50) ** 2)
+        # An explicit --set d0_m is the case's spacing, scaled by the tier as for any case.
+        sets, n, _ = rc.run_settings(m, "quick", "particles_x1.8_ca5", {"d0_m": 2e-7})
+        self.assertAlmostEqual(sets["d0_m"], 4e-7, delta=1e-20)
+        self.assertEqual(n, 48)
         sets, n, _ = rc.run_settings(m, "quick", "alpha1_ca5")
         self.assertAlmostEqual(sets["d0_m"], 0.8e-6, delta=1e-20)
         self.assertEqual(n, 24)

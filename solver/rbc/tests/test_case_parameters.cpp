@@ -130,6 +130,12 @@ TEST(CaseParameters, EffectiveCaseReadsBackIdentically) {
   EXPECT_EQ(case_hash(p), case_hash(q));
   EXPECT_DOUBLE_EQ(bending_constant_N(q), 2e-9);
   EXPECT_EQ(effective_case_text(p), effective_case_text(q));
+  // and a non-default alpha, which only the shape natural state reads
+  const CaseParameters a = read_case_text("alpha = 0.37\nnatural_state = \"shape\"\n", "t");
+  const CaseParameters b = read_case_text(effective_case_text(a), "effective");
+  EXPECT_DOUBLE_EQ(b.alpha, 0.37);
+  EXPECT_EQ(case_hash(a), case_hash(b));
+  EXPECT_EQ(effective_case_text(a), effective_case_text(b));
 }
 
 TEST(CaseParameters, HashOfTheDefaultsIsThatOfTheArchivedRunsCheckpoints) {
