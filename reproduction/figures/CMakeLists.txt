@@ -13,7 +13,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${REPRO_MANIFEST}
 execute_process(COMMAND ${RBC_PYTHON} ${REPRO_SCRIPTS}/manifest_to_cmake.py ${CMAKE_CURRENT_BINARY_DIR}/repro_cases.cmake
   RESULT_VARIABLE repro_manifest_result)
 if(NOT repro_manifest_result EQUAL 0)
-  message(FATAL_ERROR "reproduction: could not read ${REPRO_MANIFEST} with ${RBC_PYTHON}")
+  message(FATAL_ERROR "reproduction: could not read ${REPRO_MANIFEST} or data_ref/figures.json with ${RBC_PYTHON} (message above)")
 endif()
 include(${CMAKE_CURRENT_BINARY_DIR}/repro_cases.cmake)
 

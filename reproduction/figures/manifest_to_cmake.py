@@ -14,7 +14,11 @@ def main():
     lines = ["# generated from %s by %s" % (rc.MANIFEST, os.path.basename(__file__))]
     lines.append("set(REPRO_TIERS %s)" % " ".join(m["tiers"]))
     lines.append("set(REPRO_FIGURES %s)" % " ".join(m["figures"]))
-    checks = rc.read_json(os.path.join(rc.DATA_REF, "figures.json"))["checks"]
+    figures_json = os.path.join(rc.DATA_REF, "figures.json")
+    figdoc = rc.read_json(figures_json)
+    if not figdoc or "checks" not in figdoc:
+        sys.exit("manifest_to_cmake.py: %s is missing, not JSON, or has no 'checks'" % figures_json)
+    checks = figdoc["checks"]
     for tier, t in m["tiers"].items():
         # fig5.no_intermittency reads the mode census of Fig. 4's alpha = 1 runs: only a tier
         # that has the check makes the Fig. 5 verdict wait for them (the Snakefile does the same).
