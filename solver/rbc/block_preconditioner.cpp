@@ -4,6 +4,8 @@
 
 #include <Eigen/CholmodSupport>
 
+#include <cmath>
+
 namespace rbc::coupled {
 
 using Sparse = Eigen::SparseMatrix<double>;
@@ -12,10 +14,10 @@ struct BlockTriangularPreconditioner::Factors {
   Eigen::CholmodSimplicialLLT<Sparse, Eigen::Lower> velocity; ///< A
   Eigen::CholmodSimplicialLLT<Sparse, Eigen::Lower> schur;    ///< S^
   Sparse gradient;                                            ///< B^T (velocity rows, pressure columns)
-  Factors() {
+  explicit Factors(FactorOrdering ordering) {
     for (auto* c : {&velocity.cholmod(), &schur.cholmod()}) {
       c->nmethods = 1;
-      c->method[0].ordering = CHOLMOD_METIS;
+      c->method[0].ordering = ordering == FactorOrdering::amd ? CHOLMOD_AMD : CHOLMOD_METIS;
     }
   }
 };
@@ -26,12 +28,16 @@ BlockTriangularPreconditioner::BlockTriangularPreconditioner(BlockTriangularPrec
 BlockTriangularPreconditioner&
 BlockTriangularPreconditioner::operator=(BlockTriangularPreconditioner&&) noexcept = default;
 
-void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, double schur_beta) {
+void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, double schur_beta,
+                                            int uniform_pressure_rows, FactorOrdering ordering) {
   ensure_numerics(velocity_rows > 0 && velocity_rows < m.rows() && m.rows() == m.cols(),
                   "block preconditioner: ", velocity_rows, " velocity rows of a ", m.rows(), " x ", m.cols(),
                   " matrix");
+  ensure_numerics(uniform_pressure_rows >= 0 && uniform_pressure_rows <= m.rows() - velocity_rows,
+                  "block preconditioner: ", uniform_pressure_rows, " uniform-pressure rows of ",
+                  m.rows() - velocity_rows, " pressure unknowns");
   const Eigen::Index nv = velocity_rows, np = m.rows() - velocity_rows;
-  auto f = std::make_unique<Factors>();
+  auto f = std::make_unique<Factors>(ordering);
   const Sparse a = m.topLeftCorner(nv, nv);
   f->gradient = m.topRightCorner(nv, np);
   // S^ = C + beta diag(B diag(A)^-1 B^T); C is the negated lower-right block.
@@ -48,6 +54,24 @@ void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, 
   f->schur.compute(schur);
   ensure_numerics(f->schur.info() == Eigen::Success, "block preconditioner: the Schur approximation is not positive "
                   "definite (CHOLMOD status ", f->schur.cholmod().status, ", ", np, " unknowns)");
+  lambda_ = deflation_ = 0;
+  uniform_rows_ = uniform_pressure_rows;
+  if (uniform_rows_ > 0) {
+    // S v = C v + B A^-1 B^T v with the factor just made; B is the flipped lower-left block.
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(np);
+    v.head(uniform_rows_).setConstant(1.0 / std::sqrt(static_cast<double>(uniform_rows_)));
+    const Eigen::VectorXd a_inv_gv = f->velocity.solve(Eigen::VectorXd(f->gradient * v));
+    const Eigen::VectorXd sv = -Sparse(m.bottomRightCorner(np, np)) * v + m.bottomLeftCorner(np, nv) * a_inv_gv;
+    const double vsv = v.dot(sv), vhv = v.dot(schur * v);
+    // Positive whenever S is positive definite (the symmetric adjoint system). The non-symmetric
+    // gradient variants need not give that; there the lumped S^ is left as it is.
+    if (std::isfinite(vsv) && vsv > 0 && vhv > 0) {
+      lambda_ = vsv / vhv;
+      deflation_ = (1 - lambda_) / (lambda_ * vhv);
+    } else {
+      uniform_rows_ = 0;
+    }
+  }
   f_ = std::move(f);
   rows_ = m.rows();
   velocity_rows_ = velocity_rows;
@@ -57,7 +81,10 @@ Eigen::VectorXd BlockTriangularPreconditioner::solve(const Eigen::VectorXd& r) c
   // P [x; y] = [f; g]:  -S^ y = g,  A x = f - B^T y.
   const Eigen::Index nv = velocity_rows_, np = rows_ - velocity_rows_;
   Eigen::VectorXd out(rows_);
-  out.tail(np) = -f_->schur.solve(Eigen::VectorXd(r.tail(np)));
+  const Eigen::VectorXd rp = r.tail(np);
+  out.tail(np) = -f_->schur.solve(rp);
+  if (uniform_rows_ > 0) // the deflated mode, S'^-1 = S^-1 + deflation v v^T with v = 1/sqrt(n) on those rows
+    out.tail(np).head(uniform_rows_).array() -= deflation_ * rp.head(uniform_rows_).sum() / uniform_rows_;
   out.head(nv) = f_->velocity.solve(Eigen::VectorXd(r.head(nv) - f_->gradient * out.tail(np)));
   return out;
 }

@@ -12,11 +12,29 @@
 // spectrally equivalent choice; the lumped diagonal of B diag(A)^-1 B^T is that matrix in MPS
 // form, and beta scales it. A and the pressure-sized S^ get CHOLMOD simplicial LL^T factors (A's
 // is 12x cheaper than the LDL^T of all of M: solver/rbc/BENCHMARKS.md), kept for several steps.
+//
+// The lumped S^ misses one mode badly: a uniform pressure. B A^-1 B^T nearly annihilates it (only
+// the lopsided neighbourhoods at the membrane and walls feel it, studies finding 12), while the
+// lumped diagonal charges it like any other mode, so S^-1 S has one eigenvalue of ~0.003 (the
+// canonical matrix; the rest lie in 0.4-9.6). `deflate_uniform_pressure` corrects S^ in that mode
+// alone: with v the normalised uniform pressure and lambda = v^T S v / v^T S^ v (one A solve),
+//   S' = S^ + (lambda - 1) S^ v v^T S^ / (v^T S^ v)
+// satisfies S' v = lambda S^ v ~ S v and equals S^ on the S^-orthogonal complement of v, and by
+// Sherman-Morrison S'^-1 r = S^-1 r + (1 - lambda) / (lambda v^T S^ v) (v^T r) v: one dot product
+// per application. This is deflation of a known near-null vector (Nicolaides, SIAM J. Numer.
+// Anal. 24:355, 1987; Frank & Vuik, SIAM J. Sci. Comput. 23:442, 2001) applied to the Schur
+// approximation.
 #include <Eigen/Sparse>
 
 #include <memory>
 
 namespace rbc::coupled {
+
+/// Fill-reducing ordering of the two factors. On the canonical matrix (4,980 velocity unknowns)
+/// both give the same factor and solve costs, and AMD's analysis takes 3.4 ms against METIS's 31
+/// (1.6 against 10.6 for S^); at x4 particles (19,904) METIS's factor is cheaper (267 against 367
+/// ms) and its solve 7 % faster: solver/rbc/BENCHMARKS.md.
+enum class FactorOrdering { metis, amd };
 
 class BlockTriangularPreconditioner {
 public:
@@ -26,19 +44,29 @@ public:
   BlockTriangularPreconditioner& operator=(BlockTriangularPreconditioner&&) noexcept;
 
   /// Factorises A and S^ of the flipped matrix `m` whose first `velocity_rows` rows are the
-  /// velocity block. Throws NumericalError if either factorisation fails.
-  void compute(const Eigen::SparseMatrix<double>& m, int velocity_rows, double schur_beta);
+  /// velocity block. If `uniform_pressure_rows` > 0, the next that many unknowns are the particle
+  /// pressures whose uniform mode is deflated (any further unknown, the area multiplier, is left
+  /// out of it); the mode is left undeflated if v^T S v is not positive (possible only for the
+  /// non-symmetric gradient variants). Throws NumericalError if either factorisation fails.
+  void compute(const Eigen::SparseMatrix<double>& m, int velocity_rows, double schur_beta,
+               int uniform_pressure_rows = 0, FactorOrdering ordering = FactorOrdering::metis);
 
   /// P^-1 r.
   [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& r) const;
 
   [[nodiscard]] Eigen::Index rows() const { return rows_; }
 
+  /// lambda = v^T S v / v^T S^ v of the deflated uniform pressure mode (0 if not deflated).
+  [[nodiscard]] double uniform_pressure_eigenvalue() const { return lambda_; }
+
 private:
   struct Factors;
   std::unique_ptr<Factors> f_;
   Eigen::Index rows_ = 0;
   int velocity_rows_ = 0;
+  int uniform_rows_ = 0;
+  double lambda_ = 0;     ///< v^T S v / v^T S^ v
+  double deflation_ = 0;  ///< (1 - lambda) / (lambda v^T S^ v), 0 without deflation
 };
 
 } // namespace rbc::coupled

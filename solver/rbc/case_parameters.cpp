@@ -106,6 +106,20 @@ std::vector<KeyInfo> make_table() {
   t.push_back(real("schur_beta", "1", &P::schur_beta, 0.0, 1e3, true,
                    "scale beta of the lumped Schur approximation C + beta diag(B diag(A)^-1 B^T) of "
                    "coupled_preconditioner = \"block_triangular\""));
+  t.push_back(KeyInfo{"deflate_uniform_pressure", "-", KeyKind::boolean, &P::deflate_uniform_pressure, 0, 0, false,
+                      {}, {}, true,
+                      "correct the lumped Schur approximation of coupled_preconditioner = \"block_triangular\" in "
+                      "the one mode it gets wrong, a uniform pressure (by ~300x: block_preconditioner.hpp), at one "
+                      "velocity-block solve per factorisation: 20 % fewer GMRES iterations in the canonical case. "
+                      "It changes the iterates, not the system solved; false is the archived runs' solver"});
+  t.back().unhashed_value = "false"; // added on 2026-12-22, after the archived runs' checkpoints
+  t.push_back(KeyInfo{"block_factor_ordering", "-", KeyKind::text, &P::block_factor_ordering, 0, 0, false,
+                      {"amd", "metis"}, {}, true,
+                      "fill-reducing ordering of the velocity-block and Schur factors of coupled_preconditioner = "
+                      "\"block_triangular\": \"amd\" (analysis 9x cheaper than METIS's at the paper's resolution, same "
+                      "factor; METIS's factor is cheaper from x4 particles on) or \"metis\" (the archived runs' "
+                      "solver): solver/rbc/BENCHMARKS.md"});
+  t.back().unhashed_value = "\"metis\""; // added on 2026-12-22, after the archived runs' checkpoints
   t.push_back(real("coupled_gmres_tolerance", "1", &P::coupled_gmres_tolerance, 0.0, 1e-6, true,
                    "relative tolerance at which GMRES stops on the preconditioned residual of the coupled "
                    "velocity-pressure solve (Eigen's left-preconditioned GMRES: ||P^-1 r|| <= tol ||P^-1 b||); the "

@@ -42,6 +42,8 @@ struct CaseParameters {
   long refactor_every_steps = 10;
   std::string coupled_preconditioner = "block_triangular"; ///< GMRES preconditioner, block_preconditioner.hpp
   double schur_beta = 3.0;                                 ///< scale of the lumped Schur approximation
+  bool deflate_uniform_pressure = true;                    ///< correct the Schur approximation's uniform mode
+  std::string block_factor_ordering = "amd";               ///< fill-reducing ordering of its two factors
   double coupled_gmres_tolerance = 1e-11;                  ///< GMRES stop on the preconditioned residual
   bool area_constraint = true;
   std::string spring_hessian = "gauss_newton"; ///< implicit spring stiffness, see implicit_springs.hpp

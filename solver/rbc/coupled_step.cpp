@@ -343,7 +343,9 @@ bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& flip
       gmres_converged(flipped, b, block_.get(), max_iterations, p_.coupled_gmres_tolerance, x, d))
     return true;
   if (!block_) block_ = std::make_unique<BlockTriangularPreconditioner>();
-  block_->compute(flipped, velocity_rows_, p_.schur_beta);
+  const int particle_pressures = (area_index_ >= 0 ? area_index_ : unknowns_) - velocity_rows_;
+  block_->compute(flipped, velocity_rows_, p_.schur_beta, p_.deflate_uniform_pressure ? particle_pressures : 0,
+                  p_.block_factor_ordering == "amd" ? FactorOrdering::amd : FactorOrdering::metis);
   ++d.factorisations;
   return gmres_converged(flipped, b, block_.get(), max_iterations, p_.coupled_gmres_tolerance, x, d);
 }

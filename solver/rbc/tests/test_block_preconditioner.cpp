@@ -207,9 +207,52 @@ TEST(BlockTriangularPreconditioner, SolveInvertsTheBlockTriangle) {
   EXPECT_LT((pre.solve(pv) - v).norm(), 1e-9 * v.norm());
 }
 
+TEST(BlockTriangularPreconditioner, DeflationCorrectsTheUniformPressureModeOnly) {
+  // With v the normalised uniform pressure (area multiplier left out), the deflated S' must carry
+  // the true Schur complement's v^T S v, i.e. lambda = v^T S v / v^T S^ v with S v computed here
+  // independently (SparseLU of A), and solve() must invert P' = [A B^T; 0 -S'] with
+  // S' = S^ + (lambda - 1) S^ v v^T S^ / (v^T S^ v), built here from that definition.
+  const auto [m, nv] = coupled_system();
+  const Eigen::Index np = m.rows() - nv, uniform = np - 1; // the last unknown is the area multiplier
+  constexpr double beta = 3.0;
+  BlockTriangularPreconditioner pre;
+  pre.compute(m, nv, beta, static_cast<int>(uniform), FactorOrdering::amd);
+  const Sparse a = m.topLeftCorner(nv, nv), bt = m.topRightCorner(nv, np), b = m.bottomLeftCorner(np, nv);
+  const Sparse c = -Sparse(m.bottomRightCorner(np, np));
+  Sparse s_hat = c;
+  const Eigen::VectorXd lumped = Sparse(bt.transpose() * a.diagonal().cwiseInverse().asDiagonal() * bt).diagonal();
+  for (Eigen::Index k = 0; k < np; ++k) s_hat.coeffRef(k, k) += beta * lumped(k);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(np);
+  v.head(uniform).setOnes();
+  v.normalize();
+  Eigen::SparseLU<Sparse> lu_a(a);
+  ASSERT_EQ(lu_a.info(), Eigen::Success);
+  const Eigen::VectorXd sv = c * v + b * Eigen::VectorXd(lu_a.solve(Eigen::VectorXd(bt * v)));
+  const Eigen::VectorXd hv = s_hat * v;
+  const double lambda = v.dot(sv) / v.dot(hv);
+  std::printf("uniform pressure mode: v^T S v / v^T S^ v = %.3e (class: %.3e)\n", lambda,
+              pre.uniform_pressure_eigenvalue());
+  EXPECT_NEAR(pre.uniform_pressure_eigenvalue(), lambda, 1e-8 * lambda);
+  EXPECT_LT(lambda, 0.1); // the lumped S^ overcharges a uniform pressure (~0.003 on the biconcave cell)
+  auto s_prime = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+    return s_hat * x + (lambda - 1) * hv * (hv.dot(x) / v.dot(hv));
+  };
+  EXPECT_NEAR(v.dot(s_prime(v)), v.dot(sv), 1e-8 * v.dot(sv));
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(m.rows(), -1.0, 2.0).array().sin();
+  Eigen::VectorXd px(m.rows());
+  px.head(nv) = a * x.head(nv) + bt * x.tail(np);
+  px.tail(np) = -s_prime(x.tail(np));
+  EXPECT_LT((pre.solve(px) - x).norm(), 1e-9 * x.norm());
+  // The area multiplier is outside the mode: deflating every pressure row would differ.
+  BlockTriangularPreconditioner all_rows;
+  all_rows.compute(m, nv, beta, static_cast<int>(np), FactorOrdering::amd);
+  EXPECT_GT((all_rows.solve(px) - x).norm(), 1e-6 * x.norm());
+}
+
 TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
   // Both pressure gradients: the difference form's system is not symmetric, which GMRES and the
-  // block-upper-triangular P (built from the matrix's own blocks) do not need.
+  // block-upper-triangular P (built from the matrix's own blocks) do not need. Each with the archived
+  // runs' preconditioner (METIS, no deflation) and today's (AMD, uniform pressure deflated).
   for (const std::string gradient : {"adjoint", "difference"}) {
     CaseParameters p;
     p.pressure_gradient = gradient;
@@ -218,20 +261,29 @@ TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
     Eigen::SparseLU<Sparse> lu(m);
     ASSERT_EQ(lu.info(), Eigen::Success);
     const Eigen::VectorXd direct = lu.solve(b);
-    BlockTriangularPreconditioner pre;
-    pre.compute(m, nv, 3.0);
-    Eigen::GMRES<Sparse, KeptPreconditioner<BlockTriangularPreconditioner>> gmres;
-    gmres.preconditioner().kept = &pre;
-    gmres.setTolerance(1e-11);
-    gmres.setMaxIterations(150);
-    gmres.set_restart(150);
-    gmres.compute(m);
-    const Eigen::VectorXd x = gmres.solve(b);
-    ASSERT_EQ(gmres.info(), Eigen::Success) << gradient;
-    std::printf("block-triangular GMRES, %s gradient: %ld iterations, |x - x_direct|/|x_direct| = %.2e\n",
-                gradient.c_str(), static_cast<long>(gmres.iterations()), (x - direct).norm() / direct.norm());
-    EXPECT_LT(gmres.iterations(), 40) << gradient; // 22 with a fresh factor on the biconcave cell (BENCHMARKS.md)
-    EXPECT_LT((x - direct).norm(), 1e-8 * direct.norm()) << gradient;
+    long iterations[2] = {0, 0};
+    for (const bool deflated : {false, true}) {
+      BlockTriangularPreconditioner pre;
+      const int uniform = deflated ? static_cast<int>(m.rows() - nv - 1) : 0;
+      pre.compute(m, nv, 3.0, uniform, deflated ? FactorOrdering::amd : FactorOrdering::metis);
+      Eigen::GMRES<Sparse, KeptPreconditioner<BlockTriangularPreconditioner>> gmres;
+      gmres.preconditioner().kept = &pre;
+      gmres.setTolerance(1e-11);
+      gmres.setMaxIterations(150);
+      gmres.set_restart(150);
+      gmres.compute(m);
+      const Eigen::VectorXd x = gmres.solve(b);
+      ASSERT_EQ(gmres.info(), Eigen::Success) << gradient << (deflated ? ", deflated" : "");
+      iterations[deflated] = static_cast<long>(gmres.iterations());
+      std::printf("block-triangular GMRES, %s gradient%s: %ld iterations, |x - x_direct|/|x_direct| = %.2e\n",
+                  gradient.c_str(), deflated ? ", deflated" : "", iterations[deflated],
+                  (x - direct).norm() / direct.norm());
+      EXPECT_LT(gmres.iterations(), 40) << gradient; // 22 with a fresh factor on the biconcave cell (BENCHMARKS.md)
+      EXPECT_LT((x - direct).norm(), 1e-8 * direct.norm()) << gradient;
+    }
+    if (gradient == "adjoint") {
+      EXPECT_LT(iterations[1], iterations[0]); // 23 -> 17 on the biconcave cell
+    }
   }
 }
 

@@ -138,19 +138,34 @@ TEST(CaseParameters, EffectiveCaseReadsBackIdentically) {
   EXPECT_EQ(effective_case_text(a), effective_case_text(b));
 }
 
-TEST(CaseParameters, HashOfTheDefaultsIsThatOfTheArchivedRunsCheckpoints) {
-  // Every checkpoint in reproduction/report/full/runs_in_progress was written under this hash (its
-  // case's keys on top of these defaults). A key added to the hash, or a changed default, changes
-  // it and makes those checkpoints unresumable: change this value only on purpose.
-  EXPECT_EQ(case_hash(CaseParameters{}), 2309193408029179188u) << "hash of the defaults";
+TEST(CaseParameters, HashOfTheArchivedRunsSolverIsThatOfTheirCheckpoints) {
+  // Every checkpoint of the archived full tier (reproduction/report/full/runs and, for a run in
+  // progress, runs_in_progress) was written under this hash: the defaults of before 2026-12-22 with
+  // the block preconditioner of then (METIS ordering, no deflation). A key added to the hash, or a
+  // changed default, changes it and makes those checkpoints unresumable: change it only on purpose.
+  CaseParameters archived;
+  archived.deflate_uniform_pressure = false;
+  archived.block_factor_ordering = "metis";
+  EXPECT_EQ(case_hash(archived), 2309193408029179188u) << "hash of the archived runs' defaults";
+  // Since 2026-12-22 the defaults deflate the uniform pressure mode and order the factors by AMD,
+  // which changes the GMRES iterates (not the system solved), so a restart would not be bitwise
+  // that of the archived run: those keys are in the hash at their new values.
+  EXPECT_EQ(case_hash(CaseParameters{}), 10324451060965409956u) << "hash of the defaults";
+  for (auto change : {+[](CaseParameters& p) { p.deflate_uniform_pressure = false; },
+                      +[](CaseParameters& p) { p.block_factor_ordering = "metis"; }}) {
+    CaseParameters p;
+    change(p);
+    EXPECT_NE(case_hash(p), case_hash(CaseParameters{}));
+    EXPECT_NE(case_hash(p), case_hash(archived));
+  }
   // wall_velocity and viscous_pairs_across_membrane (added later) stay out of the hash at the value
   // those runs had, and in it otherwise.
-  CaseParameters no_slip;
+  CaseParameters no_slip = archived;
   no_slip.wall_velocity = "no_slip_extrapolated";
-  EXPECT_NE(case_hash(no_slip), case_hash(CaseParameters{}));
-  CaseParameters dropped;
+  EXPECT_NE(case_hash(no_slip), case_hash(archived));
+  CaseParameters dropped = archived;
   dropped.viscous_pairs_across_membrane = "dropped";
-  EXPECT_NE(case_hash(dropped), case_hash(CaseParameters{}));
+  EXPECT_NE(case_hash(dropped), case_hash(archived));
 }
 
 TEST(CaseParameters, HashSeesPhysicsNotRunControl) {
