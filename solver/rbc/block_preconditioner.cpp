@@ -64,8 +64,9 @@ void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, 
     const Eigen::VectorXd sv = -Sparse(m.bottomRightCorner(np, np)) * v + m.bottomLeftCorner(np, nv) * a_inv_gv;
     const double vsv = v.dot(sv), vhv = v.dot(schur * v);
     // Positive whenever S is positive definite (the symmetric adjoint system). The non-symmetric
-    // gradient variants need not give that; there the lumped S^ is left as it is.
-    if (std::isfinite(vsv) && vsv > 0 && vhv > 0) {
+    // gradient variants need not give that, and with the difference gradient and no gauge
+    // compressibility v is a null vector of S (v^T S v is roundoff): there S^ is left as it is.
+    if (std::isfinite(vsv) && vhv > 0 && vsv > 1e-12 * vhv) {
       lambda_ = vsv / vhv;
       deflation_ = (1 - lambda_) / (lambda_ * vhv);
     } else {

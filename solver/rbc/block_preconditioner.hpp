@@ -32,8 +32,9 @@ namespace rbc::coupled {
 
 /// Fill-reducing ordering of the two factors. On the canonical matrix (4,980 velocity unknowns)
 /// both give the same factor and solve costs, and AMD's analysis takes 3.4 ms against METIS's 31
-/// (1.6 against 10.6 for S^); at x4 particles (19,904) METIS's factor is cheaper (267 against 367
-/// ms) and its solve 7 % faster: solver/rbc/BENCHMARKS.md.
+/// (1.6 against 10.6 for S^). At x4 particles (19,904) AMD's analysis and factor together are still
+/// cheaper (380 against 421 ms), but METIS's solve is 7 % faster, which outweighs that over a kept
+/// factor's ~290 applications: solver/rbc/BENCHMARKS.md.
 enum class FactorOrdering { metis, amd };
 
 class BlockTriangularPreconditioner {
@@ -46,8 +47,8 @@ public:
   /// Factorises A and S^ of the flipped matrix `m` whose first `velocity_rows` rows are the
   /// velocity block. If `uniform_pressure_rows` > 0, the next that many unknowns are the particle
   /// pressures whose uniform mode is deflated (any further unknown, the area multiplier, is left
-  /// out of it); the mode is left undeflated if v^T S v is not positive (possible only for the
-  /// non-symmetric gradient variants). Throws NumericalError if either factorisation fails.
+  /// out of it); the mode is left undeflated if v^T S v is not positive, or below 1e-12 v^T S^ v
+  /// (possible only for the non-symmetric gradient variants, or without a gauge compressibility). Throws NumericalError if either factorisation fails.
   void compute(const Eigen::SparseMatrix<double>& m, int velocity_rows, double schur_beta,
                int uniform_pressure_rows = 0, FactorOrdering ordering = FactorOrdering::metis);
 

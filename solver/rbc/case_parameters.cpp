@@ -117,7 +117,7 @@ std::vector<KeyInfo> make_table() {
                       {"amd", "metis"}, {}, true,
                       "fill-reducing ordering of the velocity-block and Schur factors of coupled_preconditioner = "
                       "\"block_triangular\": \"amd\" (analysis 9x cheaper than METIS's at the paper's resolution, same "
-                      "factor; METIS's factor is cheaper from x4 particles on) or \"metis\" (the archived runs' "
+                      "factor; at x4 particles METIS's 7 % faster solve outweighs that) or \"metis\" (the archived runs' "
                       "solver): solver/rbc/BENCHMARKS.md"});
   t.back().unhashed_value = "\"metis\""; // added on 2026-12-22, after the archived runs' checkpoints
   t.push_back(real("coupled_gmres_tolerance", "1", &P::coupled_gmres_tolerance, 0.0, 1e-6, true,

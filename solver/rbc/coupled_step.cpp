@@ -57,6 +57,10 @@ CoupledStep::CoupledStep(const CaseParameters& p, const Channel& channel, const 
   walls_.top_velocity_m_s = Eigen::Vector2d(channel.top_wall_speed_m_s, 0.0);
 }
 
+double CoupledStep::uniform_pressure_eigenvalue() const {
+  return block_ ? block_->uniform_pressure_eigenvalue() : 0.0;
+}
+
 double CoupledStep::time_step(const CoupledState& s) const {
   double umax = std::abs(p_.wall_speed_m_s);
   for (int i = 0; i < s.particles.size(); ++i)

@@ -95,6 +95,10 @@ public:
 
   [[nodiscard]] int unknowns() const { return unknowns_; }
 
+  /// v^T S v / v^T S^ v of the uniform pressure mode at the block preconditioner's last
+  /// factorisation (block_preconditioner.hpp); 0 before one, or if the mode is not deflated.
+  [[nodiscard]] double uniform_pressure_eigenvalue() const;
+
   /// The coupled matrix of the current state with its constraint rows negated (symmetric with
   /// pressure_gradient = "adjoint"), for solver experiments and tests.
   Eigen::SparseMatrix<double> flipped_system(CoupledState& s, double dt);

@@ -251,8 +251,17 @@ TEST(BlockTriangularPreconditioner, DeflationCorrectsTheUniformPressureModeOnly)
 
 TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
   // Both pressure gradients: the difference form's system is not symmetric, which GMRES and the
-  // block-upper-triangular P (built from the matrix's own blocks) do not need. Each with the archived
-  // runs' preconditioner (METIS, no deflation) and today's (AMD, uniform pressure deflated).
+  // block-upper-triangular P (built from the matrix's own blocks) do not need. With the archived
+  // runs' preconditioner (METIS, no deflation), and with AMD without and with deflation, so that
+  // the deflation's effect on the iterations is measured at one ordering.
+  struct Variant {
+    const char* name;
+    bool deflated;
+    FactorOrdering ordering;
+  };
+  const Variant variants[] = {{"METIS (archived)", false, FactorOrdering::metis},
+                              {"AMD", false, FactorOrdering::amd},
+                              {"AMD, deflated (default)", true, FactorOrdering::amd}};
   for (const std::string gradient : {"adjoint", "difference"}) {
     CaseParameters p;
     p.pressure_gradient = gradient;
@@ -261,11 +270,10 @@ TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
     Eigen::SparseLU<Sparse> lu(m);
     ASSERT_EQ(lu.info(), Eigen::Success);
     const Eigen::VectorXd direct = lu.solve(b);
-    long iterations[2] = {0, 0};
-    for (const bool deflated : {false, true}) {
+    std::vector<long> iterations;
+    for (const Variant& variant : variants) {
       BlockTriangularPreconditioner pre;
-      const int uniform = deflated ? static_cast<int>(m.rows() - nv - 1) : 0;
-      pre.compute(m, nv, 3.0, uniform, deflated ? FactorOrdering::amd : FactorOrdering::metis);
+      pre.compute(m, nv, 3.0, variant.deflated ? static_cast<int>(m.rows() - nv - 1) : 0, variant.ordering);
       Eigen::GMRES<Sparse, KeptPreconditioner<BlockTriangularPreconditioner>> gmres;
       gmres.preconditioner().kept = &pre;
       gmres.setTolerance(1e-11);
@@ -273,18 +281,51 @@ TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
       gmres.set_restart(150);
       gmres.compute(m);
       const Eigen::VectorXd x = gmres.solve(b);
-      ASSERT_EQ(gmres.info(), Eigen::Success) << gradient << (deflated ? ", deflated" : "");
-      iterations[deflated] = static_cast<long>(gmres.iterations());
-      std::printf("block-triangular GMRES, %s gradient%s: %ld iterations, |x - x_direct|/|x_direct| = %.2e\n",
-                  gradient.c_str(), deflated ? ", deflated" : "", iterations[deflated],
-                  (x - direct).norm() / direct.norm());
+      ASSERT_EQ(gmres.info(), Eigen::Success) << gradient << ", " << variant.name;
+      iterations.push_back(static_cast<long>(gmres.iterations()));
+      std::printf("block-triangular GMRES, %s gradient, %s: %ld iterations, |x - x_direct|/|x_direct| = %.2e\n",
+                  gradient.c_str(), variant.name, iterations.back(), (x - direct).norm() / direct.norm());
       EXPECT_LT(gmres.iterations(), 40) << gradient; // 22 with a fresh factor on the biconcave cell (BENCHMARKS.md)
-      EXPECT_LT((x - direct).norm(), 1e-8 * direct.norm()) << gradient;
+      EXPECT_LT((x - direct).norm(), 1e-8 * direct.norm()) << gradient << ", " << variant.name;
     }
-    if (gradient == "adjoint") {
-      EXPECT_LT(iterations[1], iterations[0]); // 23 -> 17 on the biconcave cell
-    }
+    EXPECT_LT(iterations[2], iterations[1]) << gradient; // adjoint 23 -> 17 on the biconcave cell
   }
+}
+
+TEST(BlockTriangularPreconditioner, CoupledStepDeflatesTheParticlePressuresWithoutTheAreaRow) {
+  // The step hands the preconditioner the number of particle-pressure rows: every pressure unknown
+  // but the area multiplier. Its lambda must be that of exactly those rows.
+  CaseParameters p;
+  const Channel c = make_channel(p);
+  Eigen::Matrix2Xd r(2, 48);
+  for (int k = 0; k < 48; ++k) {
+    const double t = 2 * std::numbers::pi * k / 48;
+    r.col(k) = Eigen::Vector2d(3.8e-6 * std::cos(t), 1.3e-6 * std::sin(t));
+  }
+  const rbc::membrane::ShapeFile shape{r, rbc::membrane::turning_angles(r)};
+  PlacementReport rep;
+  CoupledState s = place_cell(p, c, shape, rep);
+  CoupledStep step(p, c, make_membrane_model(p, shape));
+  step.pack(s, 50);
+  const double dt = step.time_step(s);
+  const Sparse m = step.flipped_system(s, dt);
+  int nv = 0;
+  for (int i = 0; i < s.particles.size(); ++i)
+    if (rbc::mps::is_mobile(s.particles.type[static_cast<std::size_t>(i)])) nv += 2;
+  const int pressures = static_cast<int>(m.rows()) - nv;
+  EXPECT_EQ(step.uniform_pressure_eigenvalue(), 0.0); // no factorisation yet
+  step.advance(s, dt); // step 0 factorises, on the matrix of this state and dt
+  auto lambda = [&](int rows) {
+    BlockTriangularPreconditioner pre;
+    pre.compute(m, nv, p.schur_beta, rows, FactorOrdering::amd);
+    return pre.uniform_pressure_eigenvalue();
+  };
+  const double expected = lambda(pressures - 1);
+  std::printf("uniform pressure mode of the step: lambda %.6e (with the area row %.3e)\n",
+              step.uniform_pressure_eigenvalue(), lambda(pressures));
+  EXPECT_NEAR(step.uniform_pressure_eigenvalue(), expected, 1e-12 * expected);
+  EXPECT_GT(std::abs(lambda(pressures) - expected), 1e-6 * expected);
+  EXPECT_GT(std::abs(lambda(pressures - 2) - expected), 1e-6 * expected);
 }
 
 TEST(BlockTriangularPreconditioner, RefusesAVelocityBlockThatDoesNotFit) {
