@@ -24,6 +24,28 @@ using namespace rbc::coupled;
 using Sparse = Eigen::SparseMatrix<double>;
 
 namespace {
+/// A 3.8 x 1.3 um ellipse of 48 membrane particles (its turning angles as natural state) placed
+/// in the channel of `p` and packed, with the step that packed it.
+struct PackedEllipse {
+  explicit PackedEllipse(const CaseParameters& p)
+      : shape(ellipse()), state(place_cell(p, make_channel(p), shape, report)),
+        step(p, make_channel(p), make_membrane_model(p, shape)) {
+    step.pack(state, 50);
+  }
+  static rbc::membrane::ShapeFile ellipse() {
+    Eigen::Matrix2Xd r(2, 48);
+    for (int k = 0; k < 48; ++k) {
+      const double t = 2 * std::numbers::pi * k / 48;
+      r.col(k) = Eigen::Vector2d(3.8e-6 * std::cos(t), 1.3e-6 * std::sin(t));
+    }
+    return {r, rbc::membrane::turning_angles(r)};
+  }
+  rbc::membrane::ShapeFile shape;
+  PlacementReport report;
+  CoupledState state;
+  CoupledStep step;
+};
+
 /// The flipped coupled matrix of a 3.8 x 1.3 um ellipse in the canonical case after packing,
 /// and its number of velocity rows; `last_pressure_Pa_per_m`, if not zero, gives the particles a
 /// last-step pressure growing along it (what "difference_min" chooses its references by);
@@ -33,17 +55,9 @@ std::pair<Sparse, int> coupled_system(const CaseParameters& p = {},
                                       const Eigen::Vector2d& last_pressure_Pa_per_m = Eigen::Vector2d::Zero(),
                                       std::vector<bool>* membrane_rows = nullptr,
                                       std::vector<rbc::mps::Phase>* row_phases = nullptr) {
-  const Channel c = make_channel(p);
-  Eigen::Matrix2Xd r(2, 48);
-  for (int k = 0; k < 48; ++k) {
-    const double t = 2 * std::numbers::pi * k / 48;
-    r.col(k) = Eigen::Vector2d(3.8e-6 * std::cos(t), 1.3e-6 * std::sin(t));
-  }
-  const rbc::membrane::ShapeFile shape{r, rbc::membrane::turning_angles(r)};
-  PlacementReport rep;
-  CoupledState s = place_cell(p, c, shape, rep);
-  CoupledStep step(p, c, make_membrane_model(p, shape));
-  step.pack(s, 50);
+  PackedEllipse e(p);
+  CoupledState& s = e.state;
+  CoupledStep& step = e.step;
   s.particles.pressure_Pa = s.particles.position_m.transpose() * last_pressure_Pa_per_m;
   Sparse m = step.flipped_system(s, step.time_step(s));
   int velocity_rows = 0;
@@ -295,18 +309,10 @@ TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
 TEST(BlockTriangularPreconditioner, CoupledStepDeflatesTheParticlePressuresWithoutTheAreaRow) {
   // The step hands the preconditioner the number of particle-pressure rows: every pressure unknown
   // but the area multiplier. Its lambda must be that of exactly those rows.
-  CaseParameters p;
-  const Channel c = make_channel(p);
-  Eigen::Matrix2Xd r(2, 48);
-  for (int k = 0; k < 48; ++k) {
-    const double t = 2 * std::numbers::pi * k / 48;
-    r.col(k) = Eigen::Vector2d(3.8e-6 * std::cos(t), 1.3e-6 * std::sin(t));
-  }
-  const rbc::membrane::ShapeFile shape{r, rbc::membrane::turning_angles(r)};
-  PlacementReport rep;
-  CoupledState s = place_cell(p, c, shape, rep);
-  CoupledStep step(p, c, make_membrane_model(p, shape));
-  step.pack(s, 50);
+  const CaseParameters p;
+  PackedEllipse e(p);
+  CoupledState& s = e.state;
+  CoupledStep& step = e.step;
   const double dt = step.time_step(s);
   const Sparse m = step.flipped_system(s, dt);
   int nv = 0;
