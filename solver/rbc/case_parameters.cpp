@@ -124,9 +124,11 @@ std::vector<KeyInfo> make_table() {
                    "relative tolerance at which GMRES stops on the preconditioned residual of the coupled "
                    "velocity-pressure solve (Eigen's left-preconditioned GMRES: ||P^-1 r|| <= tol ||P^-1 b||); the "
                    "true residual must also fall below 1e-6 ||b||, or the factors are renewed. 1e-11 is the "
-                   "accuracy of the sparse direct solve of the same system (~3e-11 true residual), so both "
-                   "preconditioners give the same velocities to solver precision; the cost per step against "
-                   "looser values is in solver/rbc/BENCHMARKS.md"));
+                   "accuracy of the sparse direct solve of the same system (~3e-11 true residual); with the "
+                   "deflated block preconditioner (deflate_uniform_pressure) the true residual it leaves reaches "
+                   "7e-10 in the canonical case and 5e-8 at mu' = 0.5, and 1e-12 brings it to <= 5e-9. Costs "
+                   "per step: "
+                   "solver/rbc/BENCHMARKS.md"));
   t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // added on 2026-12-21, after the archived runs
   t.push_back(KeyInfo{"area_constraint", "-", KeyKind::boolean, &P::area_constraint, 0, 0, false, {}, {}, true,
                       "add the enclosed-area row to the velocity-pressure solve (its multiplier is the "
