@@ -48,7 +48,8 @@ public:
   /// velocity block. If `uniform_pressure_rows` > 0, the next that many unknowns are the particle
   /// pressures whose uniform mode is deflated (any further unknown, the area multiplier, is left
   /// out of it); the mode is left undeflated if v^T S v is not positive, or below 1e-12 v^T S^ v
-  /// (possible only for the non-symmetric gradient variants, or without a gauge compressibility). Throws NumericalError if either factorisation fails.
+  /// (possible only for the non-symmetric gradient variants, or without a gauge compressibility).
+  /// Throws NumericalError if either factorisation fails.
   void compute(const Eigen::SparseMatrix<double>& m, int velocity_rows, double schur_beta,
                int uniform_pressure_rows = 0, FactorOrdering ordering = FactorOrdering::metis);
 

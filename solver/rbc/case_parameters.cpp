@@ -127,8 +127,7 @@ std::vector<KeyInfo> make_table() {
                    "accuracy of the sparse direct solve of the same system (~3e-11 true residual); with the "
                    "deflated block preconditioner (deflate_uniform_pressure) the true residual it leaves reaches "
                    "7e-10 in the canonical case and 5e-8 at mu' = 0.5, and 1e-12 brings it to <= 5e-9. Costs "
-                   "per step: "
-                   "solver/rbc/BENCHMARKS.md"));
+                   "per step: solver/rbc/BENCHMARKS.md"));
   t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // added on 2026-12-21, after the archived runs
   t.push_back(KeyInfo{"area_constraint", "-", KeyKind::boolean, &P::area_constraint, 0, 0, false, {}, {}, true,
                       "add the enclosed-area row to the velocity-pressure solve (its multiplier is the "
