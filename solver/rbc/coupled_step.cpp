@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace rbc::coupled {
@@ -28,6 +29,30 @@ bool carries_pressure(ParticleType t) { return t != ParticleType::dummy; }
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
+
+/// Sums of matrix entries that take a contribution from every pair a particle is in: those that
+/// couple the particle's own unknowns (its velocity diagonal, the divergence and gradient entries
+/// between its velocity and its pressure, its pressure diagonal). They were half of all triplets.
+/// Each sum adds its contributions in the order they come, as Eigen's setFromTriplets adds
+/// duplicates, and only a touched entry is emitted: the matrix is bitwise the one the separate
+/// triplets gave, with the same pattern.
+class OrderedSums {
+public:
+  explicit OrderedSums(std::size_t n) : value_(n, 0.0), touched_(n, 0) {}
+  void add(int k, double v) {
+    const auto u = static_cast<std::size_t>(k);
+    value_[u] = touched_[u] ? value_[u] + v : v;
+    touched_[u] = 1;
+  }
+  template <typename Emit> void for_each_touched(Emit emit) const {
+    for (std::size_t k = 0; k < value_.size(); ++k)
+      if (touched_[k]) emit(static_cast<int>(k), value_[k]);
+  }
+
+private:
+  std::vector<double> value_;
+  std::vector<char> touched_;
+};
 } // namespace
 
 /// CHOLMOD's simplicial LDL^T (no pivoting: the flipped coupled matrix is quasi-definite) with
@@ -179,6 +204,20 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   rhs.setZero(unknowns_);
   auto vel = [&](int i) { return velocity_index_[static_cast<std::size_t>(i)]; };
   auto prs = [&](int i) { return pressure_index_[static_cast<std::size_t>(i)]; };
+  // A particle's own entries, summed apart (OrderedSums): per velocity unknown its diagonal, its
+  // divergence entry (own pressure row) and its gradient entry (own pressure column); per pressure
+  // unknown its diagonal. The spring Hessian's diagonal entries, already in t, come first in the
+  // velocity diagonals' sums, as they came first among the triplets.
+  const auto nv = static_cast<std::size_t>(velocity_rows_);
+  OrderedSums velocity_diagonal(nv), own_divergence(nv), own_gradient(nv),
+      pressure_diagonal(static_cast<std::size_t>(unknowns_ - velocity_rows_));
+  t.erase(std::remove_if(t.begin(), t.end(),
+                         [&](const Triplet& e) {
+                           if (e.row() != e.col()) return false;
+                           velocity_diagonal.add(e.row(), e.value());
+                           return true;
+                         }),
+          t.end());
   // Whose pressure a particle's gradient is taken against: its own (difference form), or for
   // "difference_min" the MPS gradient's p^_i = min_j p_j (Koshizuka, Nobe & Oka, IJNMF 26:751, 1998),
   // here over the particle and its same-phase neighbours, chosen by the last step's pressures
@@ -190,7 +229,7 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   for (int i = 0; i < P.size(); ++i) {
     if (vel(i) < 0) continue;
     for (int a = 0; a < 2; ++a) {
-      t.emplace_back(vel(i) + a, vel(i) + a, rho / dt);
+      velocity_diagonal.add(vel(i) + a, rho / dt);
       rhs(vel(i) + a) += rho * P.velocity_m_s(a, i) / dt;
     }
   }
@@ -218,12 +257,12 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
       }
       for (int c = 0; c < 2; ++c) {
         if (vel(i) >= 0) {
-          t.emplace_back(vel(i) + c, vel(i) + c, a);
+          velocity_diagonal.add(vel(i) + c, a);
           if (vel(j) >= 0) t.emplace_back(vel(i) + c, vel(j) + c, -a);
           else rhs(vel(i) + c) += a * P.velocity_m_s(c, j);
         }
         if (vel(j) >= 0) {
-          t.emplace_back(vel(j) + c, vel(j) + c, a);
+          velocity_diagonal.add(vel(j) + c, a);
           if (vel(i) >= 0) t.emplace_back(vel(j) + c, vel(i) + c, -a);
           else rhs(vel(j) + c) += a * P.velocity_m_s(c, i);
         }
@@ -234,7 +273,8 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
     // Divergence rows D (both particles' rows hold g.(u_j - u_i)) and the pressure gradient of
     // the momentum rows. The adjoint -D^T puts g (p_i + p_j) in particle i's rows; the difference
     // form g (p_j - p_i) differs only in the sign of a particle's own pressure, and leaves out a
-    // partner without pressure (a dummy) instead of counting it at p = 0.
+    // partner without pressure (a dummy) instead of counting it at p = 0. The constraint rows are
+    // assembled negated (the flipped system of solve()).
     const Eigen::Vector2d g = c_grad * wp / (q.distance_m * q.distance_m) * q.r_ij_m;
     for (int row_particle : {i, j}) {
       const int row = prs(row_particle);
@@ -244,12 +284,20 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
         for (auto [particle, sign] : {std::pair{j, 1.0}, std::pair{i, -1.0}}) {
           const double coeff = sign * g(c);
           if (vel(particle) >= 0) {
-            t.emplace_back(row, vel(particle) + c, coeff);
-            if (!difference_row(particle) || particle != row_particle) t.emplace_back(vel(particle) + c, row, -coeff);
-            else if (prs(partner) >= 0)
-              t.emplace_back(vel(particle) + c, prs(reference[static_cast<std::size_t>(particle)]), coeff);
+            const int column = vel(particle) + c;
+            const bool own = particle == row_particle;
+            if (own) own_divergence.add(column, -coeff);
+            else t.emplace_back(row, column, -coeff);
+            if (!difference_row(particle) || !own) {
+              if (own) own_gradient.add(column, -coeff);
+              else t.emplace_back(column, row, -coeff);
+            } else if (prs(partner) >= 0) {
+              const int ref = reference[static_cast<std::size_t>(particle)];
+              if (ref == particle) own_gradient.add(column, coeff);
+              else t.emplace_back(column, prs(ref), coeff);
+            }
           } else {
-            rhs(row) -= coeff * P.velocity_m_s(c, particle);
+            rhs(row) += coeff * P.velocity_m_s(c, particle);
           }
         }
       }
@@ -257,10 +305,10 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
     // Stabiliser C = -(tau/rho) L_p.
     if (prs(i) >= 0 && prs(j) >= 0) {
       const double a = tau / rho * c_lap * wp;
-      t.emplace_back(prs(i), prs(i), a);
-      t.emplace_back(prs(j), prs(j), a);
-      t.emplace_back(prs(i), prs(j), -a);
-      t.emplace_back(prs(j), prs(i), -a);
+      pressure_diagonal.add(prs(i) - velocity_rows_, -a);
+      pressure_diagonal.add(prs(j) - velocity_rows_, -a);
+      t.emplace_back(prs(i), prs(j), a);
+      t.emplace_back(prs(j), prs(i), a);
     }
   }
   // Density-drift source, and a compressibility on the diagonal that fixes the pressure level.
@@ -272,8 +320,8 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
   const double compressibility = p_.pressure_gauge_compressibility / p_.mu_out_Pa_s;
   for (int i = 0; i < P.size(); ++i) {
     if (prs(i) < 0) continue;
-    t.emplace_back(prs(i), prs(i), compressibility);
-    rhs(prs(i)) += p_.density_source_gamma * (P.number_density(i) - pressure_.n0) / (pressure_.n0 * dt);
+    pressure_diagonal.add(prs(i) - velocity_rows_, -compressibility);
+    rhs(prs(i)) -= p_.density_source_gamma * (P.number_density(i) - pressure_.n0) / (pressure_.n0 * dt);
   }
   // Enclosed-area row: grad(A).u_membrane = (A0 - A)/dt; its multiplier is the transmural pressure.
   if (area_index_ >= 0) {
@@ -284,16 +332,29 @@ void CoupledStep::assemble(const CoupledState& s, const Eigen::Matrix2Xd& force,
       for (int c = 0; c < 2; ++c) {
         const double a = grad_area(c, static_cast<Eigen::Index>(k)) / (d0 * d0);
         t.emplace_back(vel(s.membrane[k]) + c, area_index_, -a);
-        t.emplace_back(area_index_, vel(s.membrane[k]) + c, a);
+        t.emplace_back(area_index_, vel(s.membrane[k]) + c, -a);
       }
-    rhs(area_index_) = (s.area0_m2 - area) / (dt * d0 * d0);
-    t.emplace_back(area_index_, area_index_, compressibility * 1e-2); // keeps the system quasi-definite
+    rhs(area_index_) = -(s.area0_m2 - area) / (dt * d0 * d0);
+    t.emplace_back(area_index_, area_index_, -compressibility * 1e-2); // keeps the system quasi-definite
   }
+  // The particles' own entries, each once.
+  std::vector<int> own_pressure(nv, -1);
+  for (int i = 0; i < P.size(); ++i)
+    if (vel(i) >= 0)
+      for (int c = 0; c < 2; ++c) own_pressure[static_cast<std::size_t>(vel(i) + c)] = prs(i);
+  velocity_diagonal.for_each_touched([&](int k, double v) { t.emplace_back(k, k, v); });
+  own_divergence.for_each_touched([&](int k, double v) { t.emplace_back(own_pressure[static_cast<std::size_t>(k)], k, v); });
+  own_gradient.for_each_touched([&](int k, double v) { t.emplace_back(k, own_pressure[static_cast<std::size_t>(k)], v); });
+  pressure_diagonal.for_each_touched([&](int k, double v) { t.emplace_back(velocity_rows_ + k, velocity_rows_ + k, v); });
 }
 
 namespace {
 /// Largest accepted relative residual of the coupled solve (the direct solve reaches ~3e-11).
 constexpr double max_relative_residual = 1e-6;
+
+double relative_residual(const Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
+  return x.allFinite() ? (m * x - b).norm() / std::max(b.norm(), 1e-300) : std::numeric_limits<double>::quiet_NaN();
+}
 
 /// GMRES on the flipped system with a kept preconditioner; true if it converged and the true
 /// residual passes. Eigen's GMRES is left-preconditioned: it converges on the preconditioned
@@ -310,13 +371,15 @@ bool gmres_converged(const Eigen::SparseMatrix<double>& flipped, const Eigen::Ve
   gmres.compute(flipped);
   x = gmres.solve(b);
   d.iterations += static_cast<int>(gmres.iterations());
-  return gmres.info() == Eigen::Success && x.allFinite() && (flipped * x - b).norm() < max_relative_residual * b.norm();
+  if (gmres.info() != Eigen::Success || !x.allFinite()) return false;
+  d.residual = relative_residual(flipped, x, b);
+  return d.residual < max_relative_residual;
 }
 } // namespace
 
-void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
+void CoupledStep::solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                         StepDiagnostics& d, long step) {
-  // The constraint rows are negated: with the adjoint gradient the system is then symmetric and
+  // The constraint rows come negated from assemble(): with the adjoint gradient the system is then symmetric and
   // quasi-definite (A SPD, the negated stabiliser + compressibility block negative definite, the
   // area row with a tiny negative diagonal). The difference gradient flips the sign of the entries
   // that couple a particle's velocity to its own pressure, so its system is not symmetric. Both
@@ -324,15 +387,10 @@ void CoupledStep::solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& r
   // expensive part and the particles move little per step; refactoring on fixed step numbers keeps
   // a restart bitwise identical.
   const auto t0 = std::chrono::steady_clock::now();
-  Eigen::VectorXd flip = Eigen::VectorXd::Ones(unknowns_);
-  flip.tail(unknowns_ - velocity_rows_).setConstant(-1.0);
-  const Eigen::SparseMatrix<double> flipped = flip.asDiagonal() * m;
-  const Eigen::VectorXd b = flip.cwiseProduct(rhs);
   const bool refactor_step = step % p_.refactor_every_steps == 0;
   // The block route falls back to the LDL^T one if even a fresh block factor does not converge.
   const bool solved = p_.coupled_preconditioner == "block_triangular" && solve_block_triangular(flipped, b, x, d, refactor_step);
   if (!solved) solve_ldlt(flipped, b, x, d, refactor_step);
-  d.residual = (flipped * x - b).norm() / std::max(b.norm(), 1e-300);
   ensure_numerics(x.allFinite() && d.residual < max_relative_residual, "coupled solve: relative residual ", d.residual);
   d.solve_ms = ms_since(t0);
 }
@@ -375,8 +433,12 @@ void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const E
   ++d.factorisations;
   // With the difference gradient the matrix is not symmetric and the factor (of its lower
   // triangle: the adjoint system) only preconditions it.
-  if (p_.pressure_gradient == "adjoint") x = factor_->solve(b);
-  else gmres_converged(flipped, b, factor_.get(), 150, p_.coupled_gmres_tolerance, x, d);
+  if (p_.pressure_gradient == "adjoint") {
+    x = factor_->solve(b);
+    d.residual = relative_residual(flipped, x, b);
+  } else if (!gmres_converged(flipped, b, factor_.get(), 150, p_.coupled_gmres_tolerance, x, d)) {
+    d.residual = relative_residual(flipped, x, b);
+  }
 }
 
 int CoupledStep::apply_collisions(CoupledState& s) const {
@@ -513,9 +575,7 @@ Eigen::SparseMatrix<double> CoupledStep::flipped_system(CoupledState& s, double 
   assemble(s, force, triplets, rhs, dt);
   Eigen::SparseMatrix<double> m(unknowns_, unknowns_);
   m.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::VectorXd flip = Eigen::VectorXd::Ones(unknowns_);
-  flip.tail(unknowns_ - velocity_rows_).setConstant(-1.0);
-  return flip.asDiagonal() * m;
+  return m;
 }
 
 StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {

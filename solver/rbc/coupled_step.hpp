@@ -111,9 +111,11 @@ private:
   /// Per particle, the particle whose pressure its momentum rows' gradient is taken against
   /// (itself unless pressure_gradient = "difference_min").
   [[nodiscard]] std::vector<int> pressure_reference_particles(const CoupledState& s) const;
+  /// The flipped system (constraint rows negated, see solve()) as triplets and right-hand side;
+  /// `t` holds the spring Hessian's entries on entry.
   void assemble(const CoupledState& s, const Eigen::Matrix2Xd& force, std::vector<Eigen::Triplet<double>>& t,
                 Eigen::VectorXd& rhs, double dt) const;
-  void solve(Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
+  void solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, Eigen::VectorXd& x,
              StepDiagnostics& d, long step);
   /// The coupled_preconditioner = "block_triangular" route; false if even a fresh factor failed.
   bool solve_block_triangular(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, Eigen::VectorXd& x,
