@@ -120,13 +120,22 @@ std::vector<KeyInfo> make_table() {
                       "factor; at x4 particles METIS's 7 % faster solve outweighs that) or \"metis\" (the archived runs' "
                       "solver): solver/rbc/BENCHMARKS.md"});
   t.back().unhashed_value = "\"metis\""; // added on 2026-12-22, after the archived runs' checkpoints
+  t.push_back(KeyInfo{"coupled_gmres", "-", KeyKind::text, &P::coupled_gmres, 0, 0, false,
+                      {"right_preconditioned", "left_preconditioned"}, {}, true,
+                      "GMRES of the coupled solve: \"right_preconditioned\" (Eigen's DGMRES without deflated "
+                      "restarts, started from the step's initial velocities and pressures; it stops on the true "
+                      "residual, ||b - M x|| <= coupled_gmres_tolerance ||b||) or \"left_preconditioned\" (Eigen's "
+                      "GMRES from zero, stopping on ||P^-1 r|| <= tol ||P^-1 b||; the archived runs' solver). In the "
+                      "canonical case the right-preconditioned one needs 12 % fewer preconditioner applications "
+                      "and leaves a true residual 13x smaller on average: solver/rbc/BENCHMARKS.md"});
+  t.back().unhashed_value = "\"left_preconditioned\""; // added on 2026-12-22, after the archived runs' checkpoints
   t.push_back(real("coupled_gmres_tolerance", "1", &P::coupled_gmres_tolerance, 0.0, 1e-6, true,
-                   "relative tolerance at which GMRES stops on the preconditioned residual of the coupled "
-                   "velocity-pressure solve (Eigen's left-preconditioned GMRES: ||P^-1 r|| <= tol ||P^-1 b||); the "
-                   "true residual must also fall below 1e-6 ||b||, or the factors are renewed. 1e-11 is the "
-                   "accuracy of the sparse direct solve of the same system (~3e-11 true residual); with the "
-                   "deflated block preconditioner (deflate_uniform_pressure) the true residual it leaves reaches "
-                   "7e-10 in the canonical case and 5e-8 at mu' = 0.5, and 1e-12 brings it to <= 5e-9. Costs "
+                   "relative tolerance of the coupled velocity-pressure solve's GMRES (coupled_gmres): on the true "
+                   "residual with \"right_preconditioned\", on the preconditioned one with \"left_preconditioned\"; "
+                   "either way the true residual must also fall below 1e-6 ||b||, or the factors are renewed. "
+                   "1e-11 is the accuracy of the sparse direct solve of the same system (~3e-11 true residual). "
+                   "Left-preconditioned with the deflated block preconditioner (deflate_uniform_pressure), the true "
+                   "residual reaches 7e-10 in the canonical case and 5e-8 at mu' = 0.5 (<= 5e-9 at 1e-12). Costs "
                    "per step: solver/rbc/BENCHMARKS.md"));
   t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // added on 2026-12-21, after the archived runs
   t.push_back(KeyInfo{"area_constraint", "-", KeyKind::boolean, &P::area_constraint, 0, 0, false, {}, {}, true,

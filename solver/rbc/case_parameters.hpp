@@ -44,7 +44,8 @@ struct CaseParameters {
   double schur_beta = 3.0;                                 ///< scale of the lumped Schur approximation
   bool deflate_uniform_pressure = true;                    ///< correct the Schur approximation's uniform mode
   std::string block_factor_ordering = "amd";               ///< fill-reducing ordering of its two factors
-  double coupled_gmres_tolerance = 1e-11;                  ///< GMRES stop on the preconditioned residual
+  std::string coupled_gmres = "right_preconditioned";      ///< GMRES variant of the coupled solve
+  double coupled_gmres_tolerance = 1e-11;                  ///< GMRES stop (true or preconditioned residual)
   bool area_constraint = true;
   std::string spring_hessian = "gauss_newton"; ///< implicit spring stiffness, see implicit_springs.hpp
   double stabiliser_tau_over_viscous_time = 1.0; ///< tau in units of rho d0^2 / mu_out

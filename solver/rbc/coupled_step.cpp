@@ -356,29 +356,73 @@ double relative_residual(const Eigen::SparseMatrix<double>& m, const Eigen::Vect
   return x.allFinite() ? (m * x - b).norm() / std::max(b.norm(), 1e-300) : std::numeric_limits<double>::quiet_NaN();
 }
 
-/// GMRES on the flipped system with a kept preconditioner; true if it converged and the true
-/// residual passes. Eigen's GMRES is left-preconditioned: it converges on the preconditioned
-/// residual, and with a stale preconditioner the true one can stay far larger (1.2e-6 near rest,
-/// theta0 = 0, k_B = 2e-9 N), hence the second check.
+/// Eigen's DGMRES (3.4) hands its Ref-wrapped matrix to a function that takes the matrix type itself,
+/// which copies the whole matrix on every solve (~4 % of the canonical step); this passes the matrix.
+template <typename Preconditioner>
+class RightPreconditionedGmres : public Eigen::DGMRES<Eigen::SparseMatrix<double>, Preconditioner> {
+  using Base = Eigen::IterativeSolverBase<Eigen::DGMRES<Eigen::SparseMatrix<double>, Preconditioner>>;
+
+public:
+  Eigen::VectorXd solve_from(const Eigen::SparseMatrix<double>& m, const Eigen::VectorXd& b, Eigen::VectorXd x) const {
+    this->Base::m_iterations = this->maxIterations(); // as DGMRES::_solve_vector_with_guess_impl
+    this->Base::m_error = this->Base::m_tolerance;
+    this->dgmres(m, b, x, this->Base::m_preconditioner);
+    return x;
+  }
+};
+
+struct GmresSettings {
+  int max_iterations = 150;
+  double tolerance = 1e-11;
+  bool right_preconditioned = true; ///< coupled_gmres = "right_preconditioned"
+};
+
+/// GMRES on the flipped system with a kept preconditioner P; true if it converged and the true
+/// residual passes 1e-6.
+/// - Right-preconditioned (Eigen's DGMRES with no deflated restarts: GMRES on M P^-1 with modified
+///   Gram-Schmidt, Saad, "Iterative Methods for Sparse Linear Systems", SIAM 2003, sec. 9.3.2), from
+///   `guess`: its residual is the true one, so it stops at ||b - M x|| <= tol ||b||, and a good guess
+///   shortens the solve. Eigen's DGMRES does not count its iterations; they are counted here as
+///   applications of P, less the final update's and, from a zero guess, the initial one.
+/// - Left-preconditioned (Eigen's GMRES, the archived runs), from zero: it stops on the
+///   preconditioned residual, ||P^-1 r|| <= tol ||P^-1 b||. With a stale P the true residual can stay
+///   far larger (1.2e-6 near rest, theta0 = 0, k_B = 2e-9 N), hence the second check. A guess would not
+///   help it: P^-1 weighs the pressure rows' residual so heavily that the step's initial state, with
+///   a true residual of ~1e-2 ||b||, leaves ||P^-1 r|| at 0.1-3 ||P^-1 b|| (canonical case).
 template <typename Kept>
-bool gmres_converged(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Kept* kept,
-                     int max_iterations, double tolerance, Eigen::VectorXd& x, StepDiagnostics& d) {
-  Eigen::GMRES<Eigen::SparseMatrix<double>, KeptPreconditioner<Kept>> gmres;
-  gmres.preconditioner().kept = kept;
-  gmres.setTolerance(tolerance);
-  gmres.setMaxIterations(max_iterations);
-  gmres.set_restart(max_iterations);
-  gmres.compute(flipped);
-  x = gmres.solve(b);
-  d.iterations += static_cast<int>(gmres.iterations());
-  if (gmres.info() != Eigen::Success || !x.allFinite()) return false;
+bool gmres_converged(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
+                     const Kept* kept, const GmresSettings& g, Eigen::VectorXd& x, StepDiagnostics& d) {
+  Eigen::ComputationInfo info = Eigen::NoConvergence;
+  if (g.right_preconditioned) {
+    RightPreconditionedGmres<KeptPreconditioner<Kept>> gmres;
+    gmres.preconditioner().kept = kept;
+    gmres.setTolerance(g.tolerance);
+    gmres.setMaxIterations(g.max_iterations);
+    gmres.set_restart(g.max_iterations);
+    gmres.compute(flipped);
+    x = gmres.solve_from(flipped, b, guess);
+    const long setup_applications = 1 + (guess.squaredNorm() == 0 ? 1 : 0);
+    d.iterations += static_cast<int>(std::max(0L, gmres.preconditioner().applications - setup_applications));
+    info = gmres.info();
+  } else {
+    Eigen::GMRES<Eigen::SparseMatrix<double>, KeptPreconditioner<Kept>> gmres;
+    gmres.preconditioner().kept = kept;
+    gmres.setTolerance(g.tolerance);
+    gmres.setMaxIterations(g.max_iterations);
+    gmres.set_restart(g.max_iterations);
+    gmres.compute(flipped);
+    x = gmres.solve(b);
+    d.iterations += static_cast<int>(gmres.iterations());
+    info = gmres.info();
+  }
+  if (info != Eigen::Success || !x.allFinite()) return false;
   d.residual = relative_residual(flipped, x, b);
   return d.residual < max_relative_residual;
 }
 } // namespace
 
-void CoupledStep::solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                        StepDiagnostics& d, long step) {
+void CoupledStep::solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
+                        const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d, long step) {
   // The constraint rows come negated from assemble(): with the adjoint gradient the system is then symmetric and
   // quasi-definite (A SPD, the negated stabiliser + compressibility block negative definite, the
   // area row with a tiny negative diagonal). The difference gradient flips the sign of the entries
@@ -389,36 +433,38 @@ void CoupledStep::solve(const Eigen::SparseMatrix<double>& flipped, const Eigen:
   const auto t0 = std::chrono::steady_clock::now();
   const bool refactor_step = step % p_.refactor_every_steps == 0;
   // The block route falls back to the LDL^T one if even a fresh block factor does not converge.
-  const bool solved = p_.coupled_preconditioner == "block_triangular" && solve_block_triangular(flipped, b, x, d, refactor_step);
-  if (!solved) solve_ldlt(flipped, b, x, d, refactor_step);
+  const bool solved =
+      p_.coupled_preconditioner == "block_triangular" && solve_block_triangular(flipped, b, guess, x, d, refactor_step);
+  if (!solved) solve_ldlt(flipped, b, guess, x, d, refactor_step);
   ensure_numerics(x.allFinite() && d.residual < max_relative_residual, "coupled solve: relative residual ", d.residual);
   d.solve_ms = ms_since(t0);
 }
 
 bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
-                                         Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step) {
+                                         const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d,
+                                         bool refactor_step) {
   // GMRES with the block-triangular preconditioner of block_preconditioner.hpp: ~22 iterations
   // with a fresh factor, rising by ~2.7 per step of its age (canonical case, beta = 3); a
   // refactorisation (velocity block + Schur approximation) costs ~60 ms, a tenth of the LDL^T's.
-  constexpr int max_iterations = 150;
-  if (block_ && block_->rows() == unknowns_ && !refactor_step &&
-      gmres_converged(flipped, b, block_.get(), max_iterations, p_.coupled_gmres_tolerance, x, d))
+  const GmresSettings g{150, p_.coupled_gmres_tolerance, p_.coupled_gmres == "right_preconditioned"};
+  if (block_ && block_->rows() == unknowns_ && !refactor_step && gmres_converged(flipped, b, guess, block_.get(), g, x, d))
     return true;
   if (!block_) block_ = std::make_unique<BlockTriangularPreconditioner>();
   const int particle_pressures = (area_index_ >= 0 ? area_index_ : unknowns_) - velocity_rows_;
   block_->compute(flipped, velocity_rows_, p_.schur_beta, p_.deflate_uniform_pressure ? particle_pressures : 0,
                   p_.block_factor_ordering == "amd" ? FactorOrdering::amd : FactorOrdering::metis);
   ++d.factorisations;
-  return gmres_converged(flipped, b, block_.get(), max_iterations, p_.coupled_gmres_tolerance, x, d);
+  return gmres_converged(flipped, b, guess, block_.get(), g, x, d);
 }
 
-void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                             StepDiagnostics& d, bool refactor_step) {
+void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
+                             const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step) {
   // Sparse LDL^T without pivoting: a quasi-definite matrix has one for every symmetric ordering
   // (Vanderbei, SIAM J. Optim. 5:100, 1995). Between refactorisations GMRES solves the current
   // system with the kept factor as preconditioner (~18 iterations), and refactors if it fails.
+  const bool right = p_.coupled_gmres == "right_preconditioned";
   if (factor_ && factor_->rows() == unknowns_ && !refactor_step &&
-      gmres_converged(flipped, b, factor_.get(), 40, p_.coupled_gmres_tolerance, x, d))
+      gmres_converged(flipped, b, guess, factor_.get(), GmresSettings{40, p_.coupled_gmres_tolerance, right}, x, d))
     return;
   factor_ = std::make_unique<Factor>();
   // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
@@ -436,9 +482,23 @@ void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const E
   if (p_.pressure_gradient == "adjoint") {
     x = factor_->solve(b);
     d.residual = relative_residual(flipped, x, b);
-  } else if (!gmres_converged(flipped, b, factor_.get(), 150, p_.coupled_gmres_tolerance, x, d)) {
+  } else if (!gmres_converged(flipped, b, guess, factor_.get(), GmresSettings{150, p_.coupled_gmres_tolerance, right},
+                              x, d)) {
     d.residual = relative_residual(flipped, x, b);
   }
+}
+
+Eigen::VectorXd CoupledStep::initial_guess(const CoupledState& s) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(unknowns_);
+  if (p_.coupled_gmres != "right_preconditioned") return x; // left-preconditioned GMRES starts from zero
+  const auto& P = s.particles;
+  for (int i = 0; i < P.size(); ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    if (velocity_index_[u] >= 0) x.segment<2>(velocity_index_[u]) = P.velocity_m_s.col(i);
+    if (pressure_index_[u] >= 0) x(pressure_index_[u]) = P.pressure_Pa(i);
+  }
+  if (area_index_ >= 0) x(area_index_) = s.transmural_pressure_Pa;
+  return x;
 }
 
 int CoupledStep::apply_collisions(CoupledState& s) const {
@@ -595,7 +655,7 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
   Eigen::SparseMatrix<double> m(unknowns_, unknowns_);
   m.setFromTriplets(triplets_.begin(), triplets_.end());
   Eigen::VectorXd x;
-  solve(m, rhs, x, d, s.step);
+  solve(m, rhs, initial_guess(s), x, d, s.step);
 
   // Correction: the solved velocity, pressure and transmural pressure.
   for (int i = 0; i < P.size(); ++i) {

@@ -115,14 +115,17 @@ private:
   /// `t` holds the spring Hessian's entries on entry.
   void assemble(const CoupledState& s, const Eigen::Matrix2Xd& force, std::vector<Eigen::Triplet<double>>& t,
                 Eigen::VectorXd& rhs, double dt) const;
-  void solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-             StepDiagnostics& d, long step);
+  void solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
+             Eigen::VectorXd& x, StepDiagnostics& d, long step);
   /// The coupled_preconditioner = "block_triangular" route; false if even a fresh factor failed.
-  bool solve_block_triangular(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                              StepDiagnostics& d, bool refactor_step);
+  bool solve_block_triangular(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
+                              const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step);
   /// The LDL^T route (and the fallback of the block one).
-  void solve_ldlt(const Eigen::SparseMatrix<double>& sym, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                  StepDiagnostics& d, bool refactor_step);
+  void solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
+                  Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step);
+  /// GMRES's start: the step's initial velocities, pressures and transmural pressure for
+  /// coupled_gmres = "right_preconditioned", zero for "left_preconditioned".
+  [[nodiscard]] Eigen::VectorXd initial_guess(const CoupledState& s) const;
   int apply_collisions(CoupledState& s) const;
   /// Returns the largest shift applied [m].
   double shift_fluid_particles(CoupledState& s, bool sees_membrane) const;

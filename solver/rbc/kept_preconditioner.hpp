@@ -13,9 +13,13 @@ public:
   template <typename M> KeptPreconditioner& analyzePattern(const M&) { return *this; }
   template <typename M> KeptPreconditioner& factorize(const M&) { return *this; }
   template <typename M> KeptPreconditioner& compute(const M&) { return *this; }
-  template <typename Rhs> Eigen::VectorXd solve(const Rhs& b) const { return kept->solve(Eigen::VectorXd(b)); }
+  template <typename Rhs> Eigen::VectorXd solve(const Rhs& b) const {
+    ++applications;
+    return kept->solve(Eigen::VectorXd(b));
+  }
   [[nodiscard]] Eigen::ComputationInfo info() const { return Eigen::Success; }
   const Kept* kept = nullptr;
+  mutable long applications = 0; ///< solve() calls (Eigen's DGMRES does not count its iterations)
 };
 
 } // namespace rbc::coupled

@@ -1,7 +1,8 @@
 // The coupled system's matrix and its block-triangular preconditioner (block_preconditioner.hpp):
 // the two pressure gradients act on a uniform pressure as documented, the preconditioner's
 // solve() inverts P = [A B^T; 0 -S^] exactly, GMRES with it reaches the direct solution of a real
-// coupled system, and bad input is an error, not a crash.
+// coupled system, the right-preconditioned GMRES of the step stops on the true residual, and bad
+// input is an error, not a crash.
 #include "solver/common/error.hpp"
 #include "solver/membrane/polygon.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
@@ -304,6 +305,45 @@ TEST(BlockTriangularPreconditioner, GmresReachesTheDirectSolution) {
     }
     EXPECT_LT(iterations[2], iterations[1]) << gradient; // adjoint 23 -> 17 on the biconcave cell
   }
+}
+
+TEST(BlockTriangularPreconditioner, RightPreconditionedGmresStopsOnTheTrueResidual) {
+  // Over one kept factor's life (refactor_every_steps = 10, steps 0-11), the same state advanced
+  // with each coupled_gmres variant: the right-preconditioned one (the default, from the step's
+  // initial state) must leave a true residual at its tolerance (the rounding between its Arnoldi
+  // estimate and the recomputed residual is allowed 1.5x), which the left-preconditioned one
+  // (from zero, stopping on ||P^-1 r||) does not promise; and it must need fewer iterations
+  // (canonical biconcave cell, 200 steps: 25.2 against 28.8 a step). Both solve the same system:
+  // their first step's velocities agree to the solves' accuracy.
+  struct Run {
+    std::vector<double> residuals;
+    long iterations = 0;
+    Eigen::Matrix2Xd first_velocities;
+  };
+  auto run = [](const std::string& variant) {
+    CaseParameters p;
+    p.coupled_gmres = variant;
+    PackedEllipse e(p);
+    Run r;
+    for (int k = 0; k < 12; ++k) {
+      const StepDiagnostics d = e.step.advance(e.state, e.step.time_step(e.state));
+      r.residuals.push_back(d.residual);
+      r.iterations += d.iterations;
+      if (k == 0) r.first_velocities = e.state.particles.velocity_m_s;
+    }
+    return r;
+  };
+  const Run right = run("right_preconditioned"), left = run("left_preconditioned");
+  const double tolerance = CaseParameters{}.coupled_gmres_tolerance;
+  const double right_worst = *std::max_element(right.residuals.begin(), right.residuals.end());
+  const double left_worst = *std::max_element(left.residuals.begin(), left.residuals.end());
+  std::printf("12 steps: right-preconditioned %ld GMRES iterations, largest true residual %.2e; "
+              "left-preconditioned %ld, %.2e\n", right.iterations, right_worst, left.iterations, left_worst);
+  EXPECT_LE(right_worst, 1.5 * tolerance);
+  EXPECT_LT(right.iterations, left.iterations);
+  EXPECT_GT(right.iterations, left.iterations / 2); // counted from DGMRES's preconditioner applications (not lost)
+  const double speed = right.first_velocities.norm();
+  EXPECT_LT((right.first_velocities - left.first_velocities).norm(), 1e-8 * speed);
 }
 
 TEST(BlockTriangularPreconditioner, CoupledStepDeflatesTheParticlePressuresWithoutTheAreaRow) {

@@ -146,13 +146,20 @@ TEST(CaseParameters, HashOfTheArchivedRunsSolverIsThatOfTheirCheckpoints) {
   CaseParameters archived;
   archived.deflate_uniform_pressure = false;
   archived.block_factor_ordering = "metis";
+  archived.coupled_gmres = "left_preconditioned";
   EXPECT_EQ(case_hash(archived), 2309193408029179188u) << "hash of the archived runs' defaults";
-  // Since 2026-12-22 the defaults deflate the uniform pressure mode and order the factors by AMD,
-  // which changes the GMRES iterates (not the system solved), so a restart would not be bitwise
-  // that of the archived run: those keys are in the hash at their new values.
-  EXPECT_EQ(case_hash(CaseParameters{}), 10324451060965409956u) << "hash of the defaults";
+  // Since 2026-12-22 the defaults deflate the uniform pressure mode, order the factors by AMD and
+  // run right-preconditioned GMRES from the step's initial state, which changes the GMRES iterates
+  // (not the system solved), so a restart would not be bitwise that of the archived run: those
+  // keys are in the hash at their new values. Session 23's study runs (deflated, AMD, left) have
+  // the second hash.
+  CaseParameters session23;
+  session23.coupled_gmres = "left_preconditioned";
+  EXPECT_EQ(case_hash(session23), 10324451060965409956u) << "hash of session 23's defaults";
+  EXPECT_EQ(case_hash(CaseParameters{}), 6523367438487022685u) << "hash of the defaults";
   for (auto change : {+[](CaseParameters& p) { p.deflate_uniform_pressure = false; },
-                      +[](CaseParameters& p) { p.block_factor_ordering = "metis"; }}) {
+                      +[](CaseParameters& p) { p.block_factor_ordering = "metis"; },
+                      +[](CaseParameters& p) { p.coupled_gmres = "left_preconditioned"; }}) {
     CaseParameters p;
     change(p);
     EXPECT_NE(case_hash(p), case_hash(CaseParameters{}));
