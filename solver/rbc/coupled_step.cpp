@@ -443,9 +443,10 @@ void CoupledStep::solve(const Eigen::SparseMatrix<double>& flipped, const Eigen:
 bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
                                          const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d,
                                          bool refactor_step) {
-  // GMRES with the block-triangular preconditioner of block_preconditioner.hpp: ~22 iterations
-  // with a fresh factor, rising by ~2.7 per step of its age (canonical case, beta = 3); a
-  // refactorisation (velocity block + Schur approximation) costs ~60 ms, a tenth of the LDL^T's.
+  // GMRES with the block-triangular preconditioner of block_preconditioner.hpp: ~17 iterations
+  // with a fresh factor, ~37 at an age of 9 steps (canonical case, deflated, a random right-hand
+  // side), 25 a step on average right-preconditioned from the step's state; a refactorisation
+  // (velocity block + Schur approximation) costs ~45 ms, a tenth of the LDL^T's.
   const GmresSettings g{150, p_.coupled_gmres_tolerance, p_.coupled_gmres == "right_preconditioned"};
   if (block_ && block_->rows() == unknowns_ && !refactor_step && gmres_converged(flipped, b, guess, block_.get(), g, x, d))
     return true;

@@ -48,10 +48,12 @@ BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1, std::vector<std::string>{}
     ->Unit(benchmark::kMillisecond)->Iterations(40);
 BENCHMARK_CAPTURE(coupled_step, stiffest_ca0_05_alpha1, std::vector<std::string>{"ca_b=0.05"})
     ->Unit(benchmark::kMillisecond)->Iterations(40);
-// The same two with the block preconditioner of the archived runs (before 2026-12-22): METIS
-// ordering, the Schur approximation's uniform pressure mode not deflated (block_preconditioner.hpp).
+// The same two with the solver of the archived runs (before 2026-12-22): METIS ordering, the Schur
+// approximation's uniform pressure mode not deflated (block_preconditioner.hpp), left-preconditioned
+// GMRES from zero; and the canonical case with session 23's solver (only the GMRES of then).
 namespace {
-const std::vector<std::string> archived_block{"deflate_uniform_pressure=false", "block_factor_ordering=metis"};
+const std::vector<std::string> archived_block{"deflate_uniform_pressure=false", "block_factor_ordering=metis",
+                                              "coupled_gmres=left_preconditioned"};
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
@@ -60,6 +62,8 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1_archived_block, archived_block)
     ->Unit(benchmark::kMillisecond)->Iterations(40);
 BENCHMARK_CAPTURE(coupled_step, stiffest_ca0_05_alpha1_archived_block, with({"ca_b=0.05"}, archived_block))
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1_left_gmres, std::vector<std::string>{"coupled_gmres=left_preconditioned"})
     ->Unit(benchmark::kMillisecond)->Iterations(40);
 // The same two with the earlier preconditioner (a kept LDL^T of the whole system), for comparison.
 BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1_ldlt, std::vector<std::string>{"coupled_preconditioner=ldlt"})
