@@ -35,7 +35,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 /// between its velocity and its pressure, its pressure diagonal). They were half of all triplets.
 /// Each sum adds its contributions in the order they come, as Eigen's setFromTriplets adds
 /// duplicates, and only a touched entry is emitted: the matrix is bitwise the one the separate
-/// triplets gave, with the same pattern.
+/// triplets gave, with the same pattern (up to the sign of an entry whose contributions cancel to
+/// exactly zero, which the flip of the constraint rows made -0 and the negated assembly makes +0).
 class OrderedSums {
 public:
   explicit OrderedSums(std::size_t n) : value_(n, 0.0), touched_(n, 0) {}

@@ -340,6 +340,7 @@ TEST(BlockTriangularPreconditioner, RightPreconditionedGmresStopsOnTheTrueResidu
   std::printf("12 steps: right-preconditioned %ld GMRES iterations, largest true residual %.2e; "
               "left-preconditioned %ld, %.2e\n", right.iterations, right_worst, left.iterations, left_worst);
   EXPECT_LE(right_worst, 1.5 * tolerance);
+  EXPECT_GT(left_worst, right_worst); // this case tells the two stops apart (9.8e-10 against 9.0e-12)
   EXPECT_LT(right.iterations, left.iterations);
   EXPECT_GT(right.iterations, left.iterations / 2); // counted from DGMRES's preconditioner applications (not lost)
   const double speed = right.first_velocities.norm();

@@ -157,11 +157,10 @@ TEST(CaseParameters, HashOfTheArchivedRunsSolverIsThatOfTheirCheckpoints) {
   session23.coupled_gmres = "left_preconditioned";
   EXPECT_EQ(case_hash(session23), 10324451060965409956u) << "hash of session 23's defaults";
   EXPECT_EQ(case_hash(CaseParameters{}), 6523367438487022685u) << "hash of the defaults";
-  for (auto change : {+[](CaseParameters& p) { p.deflate_uniform_pressure = false; },
-                      +[](CaseParameters& p) { p.block_factor_ordering = "metis"; },
-                      +[](CaseParameters& p) { p.coupled_gmres = "left_preconditioned"; }}) {
-    CaseParameters p;
-    change(p);
+  CaseParameters undeflated, metis;
+  undeflated.deflate_uniform_pressure = false;
+  metis.block_factor_ordering = "metis";
+  for (const CaseParameters& p : {undeflated, metis, session23}) {
     EXPECT_NE(case_hash(p), case_hash(CaseParameters{}));
     EXPECT_NE(case_hash(p), case_hash(archived));
   }
