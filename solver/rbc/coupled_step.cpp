@@ -393,25 +393,24 @@ struct GmresSettings {
 template <typename Kept>
 bool gmres_converged(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
                      const Kept* kept, const GmresSettings& g, Eigen::VectorXd& x, StepDiagnostics& d) {
-  Eigen::ComputationInfo info = Eigen::NoConvergence;
-  if (g.right_preconditioned) {
-    RightPreconditionedGmres<KeptPreconditioner<Kept>> gmres;
+  auto configure = [&](auto& gmres) {
     gmres.preconditioner().kept = kept;
     gmres.setTolerance(g.tolerance);
     gmres.setMaxIterations(g.max_iterations);
-    gmres.set_restart(g.max_iterations);
+    gmres.set_restart(g.max_iterations); // one cycle: no restart
     gmres.compute(flipped);
+  };
+  Eigen::ComputationInfo info = Eigen::NoConvergence;
+  if (g.right_preconditioned) {
+    RightPreconditionedGmres<KeptPreconditioner<Kept>> gmres;
+    configure(gmres);
     x = gmres.solve_from(flipped, b, guess);
     const long setup_applications = 1 + (guess.squaredNorm() == 0 ? 1 : 0);
     d.iterations += static_cast<int>(std::max(0L, gmres.preconditioner().applications - setup_applications));
     info = gmres.info();
   } else {
     Eigen::GMRES<Eigen::SparseMatrix<double>, KeptPreconditioner<Kept>> gmres;
-    gmres.preconditioner().kept = kept;
-    gmres.setTolerance(g.tolerance);
-    gmres.setMaxIterations(g.max_iterations);
-    gmres.set_restart(g.max_iterations);
-    gmres.compute(flipped);
+    configure(gmres);
     x = gmres.solve(b);
     d.iterations += static_cast<int>(gmres.iterations());
     info = gmres.info();
