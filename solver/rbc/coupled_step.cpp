@@ -647,9 +647,10 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
 
   find_neighbours(s);
   compute_number_density(s, d);
-  // Kept between steps: a fresh buffer of 24 triplets per pair every step cost its page faults (perf).
+  // Kept between steps: a fresh buffer every step cost its page faults (perf). A pair gives at most 14
+  // triplets since the own entries are summed apart; those sums and the spring Hessian add a few per particle.
   triplets_.clear();
-  triplets_.reserve(pairs_.size() * 24);
+  triplets_.reserve(pairs_.size() * 16);
   const Eigen::Matrix2Xd force = membrane_forces(s, triplets_, dt);
   Eigen::VectorXd rhs;
   assemble(s, force, triplets_, rhs, dt);
