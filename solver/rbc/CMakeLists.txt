@@ -6,6 +6,7 @@ add_library(rbc_coupled
   cell_placement.cpp
   implicit_springs.cpp
   block_preconditioner.cpp
+  background_factorisation.cpp
   coupled_step.cpp
   run_output.cpp
   checkpoint.cpp
@@ -13,7 +14,7 @@ add_library(rbc_coupled
 )
 target_include_directories(rbc_coupled PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rbc_coupled
-  PUBLIC rbc_common rbc_membrane rbc_mps Eigen3::Eigen
+  PUBLIC rbc_common rbc_membrane rbc_mps Eigen3::Eigen Threads::Threads
   PRIVATE rbc_build_flags SuiteSparse::SuiteSparse tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
 add_executable(rbc-run apps/rbc_run.cpp)
@@ -24,6 +25,8 @@ rbc_add_gtest(test_rbc_case LABEL unit SOURCES tests/test_case_parameters.cpp LI
 rbc_add_gtest(test_rbc_cell_setup LABEL unit SOURCES tests/test_cell_setup.cpp LIBRARIES rbc_coupled TIMEOUT 60)
 rbc_add_gtest(test_rbc_run_output LABEL unit SOURCES tests/test_run_output.cpp LIBRARIES rbc_coupled TIMEOUT 60)
 rbc_add_gtest(test_rbc_block_preconditioner LABEL unit SOURCES tests/test_block_preconditioner.cpp
+  LIBRARIES rbc_coupled TIMEOUT 120)
+rbc_add_gtest(test_rbc_background_factorisation LABEL unit SOURCES tests/test_background_factorisation.cpp
   LIBRARIES rbc_coupled TIMEOUT 120)
 
 # ---- rbc-run with bad input: non-zero exit, a message naming the problem, nothing written. ----
@@ -66,6 +69,12 @@ rbc_cli_failure(no_shape_option "--shape is required" ARGS --out @OUT@)
 rbc_cli_failure(cell_too_big "does not fit" ARGS ${S} --set channel_height_m=3.2e-6 --out @OUT@)
 rbc_cli_failure(existing_results "already|exist|--force" ARGS ${S} --out @OUT@ PREPARE existing)
 rbc_cli_failure(restart_without_checkpoint "no checkpoint.bin" ARGS ${S} --restart ${RBC_CLI_DIR} --out @OUT@)
+rbc_cli_failure(background_with_ldlt "'background_refactor_every_steps' = 3 has no effect with coupled_preconditioner = .ldlt."
+  ARGS ${S} --set coupled_preconditioner=ldlt --set background_refactor_every_steps=3 --out @OUT@)
+rbc_cli_failure(background_with_refactor_every "'refactor_every_steps' = 4 has no effect with background_refactor_every_steps = 3"
+  ARGS ${S} --set refactor_every_steps=4 --set background_refactor_every_steps=3 --out @OUT@)
+rbc_cli_failure(negative_background "'background_refactor_every_steps'.*out of range"
+  ARGS ${S} --set background_refactor_every_steps=-1 --out @OUT@)
 
 if(RBC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -96,7 +96,16 @@ std::vector<KeyInfo> make_table() {
   t.push_back(integer("refactor_every_steps", "1", &P::refactor_every_steps, 1, 1000,
                       "steps between factorisations of the coupled solve's preconditioner (see "
                       "coupled_preconditioner); in between GMRES uses the last factors (and refactors if it "
-                      "does not converge)"));
+                      "does not converge); unused when background_refactor_every_steps > 0"));
+  t.push_back(integer("background_refactor_every_steps", "1", &P::background_refactor_every_steps, 0, 1000,
+                      "0: factorise the block preconditioner on the solver's thread every refactor_every_steps "
+                      "steps. N >= 1: factorise it on a second thread every N steps, from the step's state with "
+                      "the mobile particles advanced N steps by their velocities, and use those factors N steps "
+                      "later, for N steps (background_factorisation.hpp). N = 3: the canonical run alone on two "
+                      "cores takes 23 % less time (134.7 against 175.3 s); two runs at once on two cores take 28 % "
+                      "more, so leave it 0 in sweeps (solver/rbc/BENCHMARKS.md). Results are bitwise reproducible "
+                      "for a given value, and differ at roundoff level between values"));
+  t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // 0; added on 2026-12-22, after the archived runs' checkpoints
   t.push_back(KeyInfo{"coupled_preconditioner", "-", KeyKind::text, &P::coupled_preconditioner, 0, 0, false,
                       {"ldlt", "block_triangular"}, {}, true,
                       "GMRES preconditioner of the coupled solve: \"block_triangular\" (kept LL^T factors of the "

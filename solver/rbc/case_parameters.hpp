@@ -40,6 +40,7 @@ struct CaseParameters {
   double dt_max_s = 4.0e-5;             ///< upper bound of the time step (walls at rest)
   // Coupled solve (see coupled_step.hpp)
   long refactor_every_steps = 10;
+  long background_refactor_every_steps = 0; ///< 0: factorise on the solver's thread; N: on a second one
   std::string coupled_preconditioner = "block_triangular"; ///< GMRES preconditioner, block_preconditioner.hpp
   double schur_beta = 3.0;                                 ///< scale of the lumped Schur approximation
   bool deflate_uniform_pressure = true;                    ///< correct the Schur approximation's uniform mode

@@ -177,6 +177,14 @@ void refuse_keys_without_effect(const CaseParameters& p) {
   require(p.coupled_preconditioner != "ldlt" || p.schur_beta == defaults.schur_beta, "case key 'schur_beta' = ",
           shortest(p.schur_beta), " has no effect with coupled_preconditioner = \"ldlt\" (it scales the Schur "
           "approximation of \"block_triangular\"): remove it, or use coupled_preconditioner = \"block_triangular\"");
+  require(p.coupled_preconditioner != "ldlt" || p.background_refactor_every_steps == 0,
+          "case key 'background_refactor_every_steps' = ", p.background_refactor_every_steps, " has no effect with "
+          "coupled_preconditioner = \"ldlt\" (it factorises the \"block_triangular\" preconditioner): remove it, or "
+          "use coupled_preconditioner = \"block_triangular\"");
+  require(p.background_refactor_every_steps == 0 || p.refactor_every_steps == defaults.refactor_every_steps,
+          "case key 'refactor_every_steps' = ", p.refactor_every_steps, " has no effect with "
+          "background_refactor_every_steps = ", p.background_refactor_every_steps, " (the factors are then renewed "
+          "every background_refactor_every_steps steps): remove one of them");
 }
 
 /// Cross-key rules: exclusive pairs, and sizes that make a channel at all.

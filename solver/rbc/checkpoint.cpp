@@ -9,7 +9,10 @@
 namespace rbc::coupled {
 namespace {
 
-constexpr char magic[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '1'};
+// Format 2 adds the pending background factorisation's predicted state; format 1 files (every
+// archived run's) are still read.
+constexpr char magic[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '2'};
+constexpr char magic_format1[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '1'};
 
 struct Writer {
   std::ofstream& os;
@@ -25,6 +28,24 @@ struct Writer {
   void str(const std::string& s) {
     pod(static_cast<std::uint64_t>(s.size()));
     os.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
+  void state(const CoupledState& s) {
+    const auto& P = s.particles;
+    mat(P.position_m);
+    mat(P.velocity_m_s);
+    mat(P.pressure_Pa);
+    mat(P.number_density);
+    mat(P.density_kg_m3);
+    mat(P.viscosity_Pa_s);
+    vec(P.type);
+    vec(P.phase);
+    vec(s.membrane);
+    pod(s.marker);
+    pod(s.step);
+    pod(s.time_s);
+    pod(s.area0_m2);
+    pod(s.inner_count);
+    pod(s.transmural_pressure_Pa);
   }
 };
 
@@ -67,6 +88,29 @@ struct Reader {
     check();
     return s;
   }
+  CoupledState state() {
+    CoupledState s;
+    auto& P = s.particles;
+    mat(P.position_m);
+    mat(P.velocity_m_s);
+    vecd(P.pressure_Pa);
+    vecd(P.number_density);
+    vecd(P.density_kg_m3);
+    vecd(P.viscosity_Pa_s);
+    P.type = vec<mps::ParticleType>();
+    P.phase = vec<mps::Phase>();
+    s.membrane = vec<int>();
+    s.marker = pod<int>();
+    s.step = pod<long>();
+    s.time_s = pod<double>();
+    s.area0_m2 = pod<double>();
+    s.inner_count = pod<int>();
+    s.transmural_pressure_Pa = pod<double>();
+    const auto n = static_cast<std::size_t>(P.position_m.cols());
+    require(P.type.size() == n && P.phase.size() == n && static_cast<std::size_t>(P.pressure_Pa.size()) == n &&
+                !s.membrane.empty(), "checkpoint '", name, "' is inconsistent");
+    return s;
+  }
 };
 
 } // namespace
@@ -77,23 +121,7 @@ void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& c) {
     Writer w{os};
     os.write(magic, sizeof magic);
     w.pod(c.case_hash);
-    const auto& s = c.state;
-    const auto& P = s.particles;
-    w.mat(P.position_m);
-    w.mat(P.velocity_m_s);
-    w.mat(P.pressure_Pa);
-    w.mat(P.number_density);
-    w.mat(P.density_kg_m3);
-    w.mat(P.viscosity_Pa_s);
-    w.vec(P.type);
-    w.vec(P.phase);
-    w.vec(s.membrane);
-    w.pod(s.marker);
-    w.pod(s.step);
-    w.pod(s.time_s);
-    w.pod(s.area0_m2);
-    w.pod(s.inner_count);
-    w.pod(s.transmural_pressure_Pa);
+    w.state(c.state);
     w.pod(c.next_output);
     w.pod(c.next_checkpoint);
     w.pod(c.angles_bytes);
@@ -101,6 +129,11 @@ void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& c) {
     for (const auto& sn : c.snapshots) {
       w.pod(sn.time_s);
       w.str(sn.file);
+    }
+    w.pod(static_cast<std::uint8_t>(c.pending_factorisation.has_value()));
+    if (c.pending_factorisation) {
+      w.state(c.pending_factorisation->state);
+      w.pod(c.pending_factorisation->dt_s);
     }
     os.write(magic, sizeof magic); // trailer: a complete file ends with the magic again
     ensure_numerics(os.good(), "writing checkpoint ", tmp.string(), " failed");
@@ -114,28 +147,14 @@ Checkpoint read_checkpoint(const std::filesystem::path& dir, std::uint64_t expec
   Reader r{is, path.string()};
   char head[8] = {};
   is.read(head, sizeof head);
-  require(is.good() && std::memcmp(head, magic, sizeof magic) == 0, "'", path.string(), "' is not an rbc-run checkpoint");
+  const bool format1 = is.good() && std::memcmp(head, magic_format1, sizeof magic_format1) == 0;
+  require(is.good() && (format1 || std::memcmp(head, magic, sizeof magic) == 0), "'", path.string(),
+          "' is not an rbc-run checkpoint");
   Checkpoint c;
   c.case_hash = r.pod<std::uint64_t>();
   require(c.case_hash == expected_hash, "--restart ", dir.string(), ": the checkpoint was written by another case "
           "or shape (hash ", c.case_hash, ", this case ", expected_hash, "); refusing to continue it");
-  auto& s = c.state;
-  auto& P = s.particles;
-  r.mat(P.position_m);
-  r.mat(P.velocity_m_s);
-  r.vecd(P.pressure_Pa);
-  r.vecd(P.number_density);
-  r.vecd(P.density_kg_m3);
-  r.vecd(P.viscosity_Pa_s);
-  P.type = r.vec<mps::ParticleType>();
-  P.phase = r.vec<mps::Phase>();
-  s.membrane = r.vec<int>();
-  s.marker = r.pod<int>();
-  s.step = r.pod<long>();
-  s.time_s = r.pod<double>();
-  s.area0_m2 = r.pod<double>();
-  s.inner_count = r.pod<int>();
-  s.transmural_pressure_Pa = r.pod<double>();
+  c.state = r.state();
   c.next_output = r.pod<long>();
   c.next_checkpoint = r.pod<long>();
   c.angles_bytes = r.pod<std::uintmax_t>();
@@ -144,12 +163,13 @@ Checkpoint read_checkpoint(const std::filesystem::path& dir, std::uint64_t expec
     const double t = r.pod<double>();
     c.snapshots.push_back({t, r.str()});
   }
+  if (!format1 && r.pod<std::uint8_t>() != 0) {
+    CoupledState predicted = r.state();
+    c.pending_factorisation = PredictedState{std::move(predicted), r.pod<double>()};
+  }
   char tail[8] = {};
   is.read(tail, sizeof tail);
-  require(is.good() && std::memcmp(tail, magic, sizeof magic) == 0, "checkpoint '", path.string(), "' is truncated");
-  const auto n = static_cast<std::size_t>(P.position_m.cols());
-  require(P.type.size() == n && P.phase.size() == n && static_cast<std::size_t>(P.pressure_Pa.size()) == n &&
-              !s.membrane.empty(), "checkpoint '", path.string(), "' is inconsistent");
+  require(is.good() && std::memcmp(tail, head, sizeof head) == 0, "checkpoint '", path.string(), "' is truncated");
   return c;
 }
 

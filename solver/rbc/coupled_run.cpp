@@ -165,6 +165,7 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
   CoupledStep step(p, channel, model);
   std::optional<PackingReport> packing;
   if (!restart && p.packing_iterations > 0) packing = step.pack(s, p.packing_iterations);
+  if (restart && restart->pending_factorisation) step.resume_factorisation(*restart->pending_factorisation);
   const double gamma_dot = std::abs(shear_rate_1_s(p));
   const double rate = gamma_dot > 0 ? gamma_dot : 1.0; // walls at rest: "gamma t" is t * 1 1/s
   log.line("rbc-run: Tsubota & Wada (2010) coupled MPS model; k_B = " + sci(model.bending.k_B_N) +
@@ -197,7 +198,9 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
     return std::pair{row, side};
   };
   auto checkpoint = [&]() {
-    write_checkpoint(o.out_dir, Checkpoint{hash, s, next_output, next_checkpoint, out.angles_bytes(), out.snapshots()});
+    Checkpoint c{hash, s, next_output, next_checkpoint, out.angles_bytes(), out.snapshots(), std::nullopt};
+    if (const PredictedState* pending = step.pending_factorisation()) c.pending_factorisation = *pending;
+    write_checkpoint(o.out_dir, c);
   };
   if (!restart) {
     measure(StepDiagnostics{});
@@ -223,8 +226,8 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
       out.write_snapshot(s, model, channel.length_m);
       ++next_output;
     }
-    // Checkpoints only on refactorisation steps, so a restart repeats the same solves.
-    const bool refactor_step = s.step % p.refactor_every_steps == 0;
+    // Checkpoints only where the factors are renewed, so a restart repeats the same solves.
+    const bool refactor_step = step.starts_factor_life(s.step);
     if (refactor_step && s.time_s * rate >= next_checkpoint * p.checkpoint_every_gamma_t * (1 - 1e-12)) {
       ++next_checkpoint;
       checkpoint();

@@ -3,6 +3,7 @@
 #include "solver/common/error.hpp"
 #include "solver/membrane/polygon.hpp"
 #include "solver/membrane/spring_energy.hpp"
+#include "solver/rbc/background_factorisation.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
 #include "solver/rbc/cell_measurement.hpp"
 #include "solver/rbc/implicit_springs.hpp"
@@ -81,6 +82,36 @@ CoupledStep::CoupledStep(const CaseParameters& p, const Channel& channel, const 
   walls_.top_y_m = channel.height_m;
   walls_.bottom_velocity_m_s = Eigen::Vector2d(channel.bottom_wall_speed_m_s, 0.0);
   walls_.top_velocity_m_s = Eigen::Vector2d(channel.top_wall_speed_m_s, 0.0);
+  if (p.background_refactor_every_steps > 0) background_ = std::make_unique<BackgroundFactorisation>(p, channel, model);
+}
+
+bool CoupledStep::starts_factor_life(long step) const {
+  return step % (background_ ? p_.background_refactor_every_steps : p_.refactor_every_steps) == 0;
+}
+
+const PredictedState* CoupledStep::pending_factorisation() const {
+  return background_ ? background_->pending_state() : nullptr;
+}
+
+void CoupledStep::resume_factorisation(const PredictedState& predicted) {
+  ensure_numerics(background_ != nullptr, "resume_factorisation: background_refactor_every_steps is 0");
+  background_->launch(predicted);
+}
+
+bool CoupledStep::renew_factors(const CoupledState& s, double dt) {
+  if (!starts_factor_life(s.step)) return false;
+  if (!background_) return true;
+  bool taken = false;
+  if (background_->pending()) {
+    try {
+      block_ = background_->take();
+      taken = true;
+    } catch (const NumericalError&) {
+      // The predicted matrix would not factorise: this step factorises its own instead.
+    }
+  }
+  background_->launch(background_->predict(s, dt, p_.background_refactor_every_steps));
+  return !taken;
 }
 
 double CoupledStep::uniform_pressure_eigenvalue() const {
@@ -422,16 +453,15 @@ bool gmres_converged(const Eigen::SparseMatrix<double>& flipped, const Eigen::Ve
 } // namespace
 
 void CoupledStep::solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
-                        const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d, long step) {
+                        const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step) {
   // The constraint rows come negated from assemble(): with the adjoint gradient the system is then symmetric and
   // quasi-definite (A SPD, the negated stabiliser + compressibility block negative definite, the
   // area row with a tiny negative diagonal). The difference gradient flips the sign of the entries
   // that couple a particle's velocity to its own pressure, so its system is not symmetric. Both
   // routes keep their factors for `refactor_every_steps` steps, because factorising is the
   // expensive part and the particles move little per step; refactoring on fixed step numbers keeps
-  // a restart bitwise identical.
+  // a restart bitwise identical (renew_factors).
   const auto t0 = std::chrono::steady_clock::now();
-  const bool refactor_step = step % p_.refactor_every_steps == 0;
   // The block route falls back to the LDL^T one if even a fresh block factor does not converge.
   const bool solved =
       p_.coupled_preconditioner == "block_triangular" && solve_block_triangular(flipped, b, guess, x, d, refactor_step);
@@ -450,12 +480,17 @@ bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& flip
   const GmresSettings g{150, p_.coupled_gmres_tolerance, p_.coupled_gmres == "right_preconditioned"};
   if (block_ && block_->rows() == unknowns_ && !refactor_step && gmres_converged(flipped, b, guess, block_.get(), g, x, d))
     return true;
-  if (!block_) block_ = std::make_unique<BlockTriangularPreconditioner>();
-  const int particle_pressures = (area_index_ >= 0 ? area_index_ : unknowns_) - velocity_rows_;
-  block_->compute(flipped, velocity_rows_, p_.schur_beta, p_.deflate_uniform_pressure ? particle_pressures : 0,
-                  p_.block_factor_ordering == "amd" ? FactorOrdering::amd : FactorOrdering::metis);
+  block_ = factorise_block(flipped);
   ++d.factorisations;
   return gmres_converged(flipped, b, guess, block_.get(), g, x, d);
+}
+
+std::unique_ptr<BlockTriangularPreconditioner> CoupledStep::factorise_block(const Eigen::SparseMatrix<double>& flipped) const {
+  auto block = std::make_unique<BlockTriangularPreconditioner>();
+  const int particle_pressures = (area_index_ >= 0 ? area_index_ : unknowns_) - velocity_rows_;
+  block->compute(flipped, velocity_rows_, p_.schur_beta, p_.deflate_uniform_pressure ? particle_pressures : 0,
+                 p_.block_factor_ordering == "amd" ? FactorOrdering::amd : FactorOrdering::metis);
+  return block;
 }
 
 void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
@@ -645,6 +680,7 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
   d.dt_s = dt;
   auto& P = s.particles;
 
+  const bool refactor_step = renew_factors(s, dt);
   find_neighbours(s);
   compute_number_density(s, d);
   // Kept between steps: a fresh buffer every step cost its page faults (perf). A pair gives at most 14
@@ -657,7 +693,7 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
   Eigen::SparseMatrix<double> m(unknowns_, unknowns_);
   m.setFromTriplets(triplets_.begin(), triplets_.end());
   Eigen::VectorXd x;
-  solve(m, rhs, initial_guess(s), x, d, s.step);
+  solve(m, rhs, initial_guess(s), x, d, refactor_step);
 
   // Correction: the solved velocity, pressure and transmural pressure.
   for (int i = 0; i < P.size(); ++i) {

@@ -37,7 +37,9 @@
 
 namespace rbc::coupled {
 
+class BackgroundFactorisation;
 class BlockTriangularPreconditioner;
+struct PredictedState;
 
 /// What one step measured (written to angles.csv and the log).
 struct StepDiagnostics {
@@ -103,6 +105,22 @@ public:
   /// pressure_gradient = "adjoint"), for solver experiments and tests.
   Eigen::SparseMatrix<double> flipped_system(CoupledState& s, double dt);
 
+  /// Factorises the block preconditioner of `flipped`, a matrix this step assembled last
+  /// (flipped_system or advance): the unknowns' layout is that assembly's.
+  [[nodiscard]] std::unique_ptr<BlockTriangularPreconditioner>
+  factorise_block(const Eigen::SparseMatrix<double>& flipped) const;
+
+  /// Whether step `step` starts a new life of the preconditioner's factors: every
+  /// refactor_every_steps-th step, or every background_refactor_every_steps-th. Checkpoints are
+  /// written only there, so that a restart repeats the same solves.
+  [[nodiscard]] bool starts_factor_life(long step) const;
+
+  /// With background_refactor_every_steps > 0: the predicted state whose factors the next steps
+  /// will use (for a checkpoint), or nullptr.
+  [[nodiscard]] const PredictedState* pending_factorisation() const;
+  /// On a restart: factorises again the predicted state a checkpoint stored.
+  void resume_factorisation(const PredictedState& predicted);
+
 private:
   void find_neighbours(const CoupledState& s);
   void compute_number_density(CoupledState& s, StepDiagnostics& d) const;
@@ -115,8 +133,11 @@ private:
   /// `t` holds the spring Hessian's entries on entry.
   void assemble(const CoupledState& s, const Eigen::Matrix2Xd& force, std::vector<Eigen::Triplet<double>>& t,
                 Eigen::VectorXd& rhs, double dt) const;
+  /// Installs the factors for this step if it starts a factor life: those made in the background
+  /// for it, and starts the next ones. True if this step must factorise its own matrix instead.
+  bool renew_factors(const CoupledState& s, double dt);
   void solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
-             Eigen::VectorXd& x, StepDiagnostics& d, long step);
+             Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step);
   /// The coupled_preconditioner = "block_triangular" route; false if even a fresh factor failed.
   bool solve_block_triangular(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
                               const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step);
@@ -147,6 +168,7 @@ private:
   int velocity_rows_ = 0;
   std::unique_ptr<Factor> factor_;
   std::unique_ptr<BlockTriangularPreconditioner> block_; ///< coupled_preconditioner = "block_triangular"
+  std::unique_ptr<BackgroundFactorisation> background_;   ///< background_refactor_every_steps > 0
   int unknowns_ = 0;
   int first_membrane_ = -1; ///< particle index of the first membrane particle (-1: no cell)
 };

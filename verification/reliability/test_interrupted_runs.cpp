@@ -49,13 +49,16 @@ const fs::path reference_dir = root / "reference";
 
 /// The tiny case: 25 x 20 lattice, dt fixed by dt_max_s (Courant step 4e-5 s is larger), so
 /// 30 steps of gamma_t 0.025 reach end_gamma_t = 0.75; checkpoints every 4 steps.
-std::vector<std::string> case_args(const fs::path& out, const std::string& end_gamma_t = "0.75") {
+/// `factors`: how the preconditioner's factors are renewed (every 2 steps on the solver's thread, or
+/// background_refactor_every_steps=2).
+std::vector<std::string> case_args(const fs::path& out, const std::string& end_gamma_t = "0.75",
+                                   const std::string& factors = "refactor_every_steps=2") {
   return {RBC_RUN,
           "--shape", RBC_SHAPE,
           "--set", "channel_length_m=1e-5",
           "--set", "channel_height_m=8e-6",
           "--set", "dt_max_s=1e-5",
-          "--set", "refactor_every_steps=2",
+          "--set", factors,
           "--set", "checkpoint_every_gamma_t=0.1",
           "--set", "output_every_gamma_t=0.1",
           "--set", "end_gamma_t=" + end_gamma_t,
@@ -63,8 +66,9 @@ std::vector<std::string> case_args(const fs::path& out, const std::string& end_g
           "--out", out.string()};
 }
 
-std::vector<std::string> restart_args(const fs::path& dir, const std::string& end_gamma_t = "0.75") {
-  auto a = case_args(dir, end_gamma_t);
+std::vector<std::string> restart_args(const fs::path& dir, const std::string& end_gamma_t = "0.75",
+                                      const std::string& factors = "refactor_every_steps=2") {
+  auto a = case_args(dir, end_gamma_t, factors);
   a.push_back("--restart");
   a.push_back(dir.string());
   return a;
@@ -346,9 +350,10 @@ std::string ten_steps_past(const fs::path& dir) {
 }
 
 /// Runs the case uninterrupted to `end_gamma_t` into a folder of its own and compares with dir.
-void expect_same_as_uninterrupted_run(const fs::path& dir, const std::string& end_gamma_t, const fs::path& log) {
+void expect_same_as_uninterrupted_run(const fs::path& dir, const std::string& end_gamma_t, const fs::path& log,
+                                      const std::string& factors = "refactor_every_steps=2") {
   const fs::path uninterrupted = fresh_dir(dir.filename().string() + "_uninterrupted");
-  const int status = wait_for(spawn(case_args(uninterrupted, end_gamma_t), log), 300);
+  const int status = wait_for(spawn(case_args(uninterrupted, end_gamma_t, factors), log), 300);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status) << "\n" << read_text(log);
   expect_same_as(dir, uninterrupted);
 }
@@ -472,6 +477,26 @@ TEST(KillNine, OutputsReadableAfterEachKillAndRestartReproducesTheRun) {
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status) << "\n" << read_text(log);
   check_readable(dir);
   expect_same_as_uninterrupted_run(dir, end, log);
+}
+
+TEST(BackgroundFactorisation, RestartAfterKillReproducesTheRun) {
+  // With the factors made on a second thread (background_factorisation.hpp) a checkpoint must also
+  // carry the predicted state the next factors come from: killed after its second checkpoint and
+  // continued, the run is bitwise the uninterrupted one.
+  const std::string factors = "background_refactor_every_steps=2";
+  const fs::path dir = fresh_dir("background_kill9");
+  const fs::path log = root / "background_kill9.log";
+  fs::remove(log);
+  const pid_t pid = spawn(case_args(dir, "25", factors), log);
+  ASSERT_TRUE(signal_when(pid, SIGKILL, [&] { return fs::exists(dir / "checkpoint.bin") && data_rows(dir / "angles.csv") >= 9; }));
+  const int killed = wait_for(pid, 60);
+  ASSERT_TRUE(WIFSIGNALED(killed) && WTERMSIG(killed) == SIGKILL) << describe(killed);
+  check_readable(dir, Ending::killed);
+  const std::string end = ten_steps_past(dir);
+  const int status = wait_for(spawn(restart_args(dir, end, factors), log), 300);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status) << "\n" << read_text(log);
+  check_readable(dir);
+  expect_same_as_uninterrupted_run(dir, end, log, factors);
 }
 
 // ---- Numerical health: injected faults stop the run with a diagnostic (exit 3) and readable output ----

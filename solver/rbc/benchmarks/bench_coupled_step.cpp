@@ -22,7 +22,7 @@ const rbc::membrane::ShapeFile& biconcave_shape() {
   return shape;
 }
 
-void coupled_step(benchmark::State& bench, const std::vector<std::string>& set) {
+void coupled_step(benchmark::State& bench, const std::vector<std::string>& set, int start_up_steps = 5) {
   const CaseParameters p = read_case(std::nullopt, set);
   const auto& shape = biconcave_shape();
   const Channel channel = make_channel(p);
@@ -31,7 +31,7 @@ void coupled_step(benchmark::State& bench, const std::vector<std::string>& set) 
   CoupledState s = place_cell(p, channel, shape, report);
   CoupledStep step(p, channel, model);
   step.pack(s, p.packing_iterations);
-  for (int k = 0; k < 5; ++k) step.advance(s, step.time_step(s)); // start-up
+  for (int k = 0; k < start_up_steps; ++k) step.advance(s, step.time_step(s)); // start-up
   double factorisations = 0, iterations = 0;
   for (auto _ : bench) {
     const StepDiagnostics d = step.advance(s, step.time_step(s));
@@ -47,6 +47,18 @@ void coupled_step(benchmark::State& bench, const std::vector<std::string>& set) 
 BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1, std::vector<std::string>{})
     ->Unit(benchmark::kMillisecond)->Iterations(40);
 BENCHMARK_CAPTURE(coupled_step, stiffest_ca0_05_alpha1, std::vector<std::string>{"ca_b=0.05"})
+    ->Unit(benchmark::kMillisecond)->Iterations(40);
+// The same two with the factors made on a second thread (background_factorisation.hpp): wall time, since
+// the second thread's CPU time is not the solver thread's. Timed after 60 steps, once the flow has
+// started up: in the first steps the velocities change fast and the predicted states lag (steps 5-45:
+// 28.0 GMRES iterations a step against 21.3 over steps 0-200).
+BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1_background3, std::vector<std::string>{"background_refactor_every_steps=3"}, 60)
+    ->Unit(benchmark::kMillisecond)->Iterations(40)->UseRealTime();
+BENCHMARK_CAPTURE(coupled_step, stiffest_ca0_05_alpha1_background3,
+                  std::vector<std::string>{"ca_b=0.05", "background_refactor_every_steps=3"}, 60)
+    ->Unit(benchmark::kMillisecond)->Iterations(40)->UseRealTime();
+// The canonical case without them, timed after the same start-up, for comparison.
+BENCHMARK_CAPTURE(coupled_step, canonical_ca1_alpha1_after60, std::vector<std::string>{}, 60)
     ->Unit(benchmark::kMillisecond)->Iterations(40);
 // The same two with the solver of the archived runs (before 2026-12-22): METIS ordering, the Schur
 // approximation's uniform pressure mode not deflated (block_preconditioner.hpp), left-preconditioned
