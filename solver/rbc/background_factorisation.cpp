@@ -22,8 +22,8 @@ BackgroundFactorisation::~BackgroundFactorisation() {
   if (result_.valid()) result_.wait();
 }
 
-PredictedState BackgroundFactorisation::predict(const CoupledState& s, double dt, long steps_ahead) const {
-  PredictedState out{s, dt};
+FactorSource BackgroundFactorisation::predict(const CoupledState& s, double dt, long steps_ahead) const {
+  FactorSource out{s, dt};
   auto& P = out.state.particles;
   const double ahead_s = static_cast<double>(steps_ahead) * dt;
   for (int i = 0; i < P.size(); ++i) {
@@ -37,7 +37,7 @@ PredictedState BackgroundFactorisation::predict(const CoupledState& s, double dt
   return out;
 }
 
-void BackgroundFactorisation::launch(PredictedState predicted) {
+void BackgroundFactorisation::launch(FactorSource predicted) {
   ensure_numerics(!pending(), "background factorisation: launched while one is pending");
   predicted_ = std::move(predicted);
   // The thread works on its own copy (assembly updates the number density), so the stored state
@@ -48,11 +48,12 @@ void BackgroundFactorisation::launch(PredictedState predicted) {
   });
 }
 
-std::unique_ptr<BlockTriangularPreconditioner> BackgroundFactorisation::take() {
+std::pair<std::unique_ptr<BlockTriangularPreconditioner>, FactorSource> BackgroundFactorisation::take() {
   ensure_numerics(pending(), "background factorisation: nothing pending");
   auto f = result_.get(); // leaves result_ invalid, also when it rethrows
+  FactorSource source = std::move(*predicted_);
   predicted_.reset();
-  return f;
+  return {std::move(f), std::move(source)};
 }
 
 } // namespace rbc::coupled

@@ -19,22 +19,17 @@
 // reproducible. A checkpoint at an N-th step stores the predicted state whose factors the next N steps
 // use, and a restart factorises it again: the same matrix gives the same factors.
 #include "solver/rbc/case_parameters.hpp"
-#include "solver/rbc/coupled_state.hpp"
+#include "solver/rbc/factor_sources.hpp"
 
 #include <future>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace rbc::coupled {
 
 class BlockTriangularPreconditioner;
 class CoupledStep;
-
-/// A state advanced by prediction, and the time step its matrix is assembled with.
-struct PredictedState {
-  CoupledState state;
-  double dt_s = 0.0;
-};
 
 class BackgroundFactorisation {
 public:
@@ -46,23 +41,24 @@ public:
 
   /// The state `s` with its fluid and membrane particles moved by steps_ahead * dt * velocity (and
   /// wrapped into the periodic channel).
-  [[nodiscard]] PredictedState predict(const CoupledState& s, double dt, long steps_ahead) const;
+  [[nodiscard]] FactorSource predict(const CoupledState& s, double dt, long steps_ahead) const;
 
   /// Starts assembling and factorising the matrix of `predicted` on the second thread.
   /// Precondition: nothing pending (take() it first).
-  void launch(PredictedState predicted);
+  void launch(FactorSource predicted);
 
   [[nodiscard]] bool pending() const { return result_.valid(); }
   /// The predicted state of the pending factorisation (what a checkpoint stores), or nullptr.
-  [[nodiscard]] const PredictedState* pending_state() const { return pending() ? &*predicted_ : nullptr; }
+  [[nodiscard]] const FactorSource* pending_state() const { return pending() ? &*predicted_ : nullptr; }
 
-  /// Waits for the pending factorisation and returns its factors. Rethrows its NumericalError.
-  std::unique_ptr<BlockTriangularPreconditioner> take();
+  /// Waits for the pending factorisation and returns its factors and the state they were made
+  /// from. Rethrows its NumericalError.
+  std::pair<std::unique_ptr<BlockTriangularPreconditioner>, FactorSource> take();
 
 private:
   Channel channel_;
   std::unique_ptr<CoupledStep> assembler_;  ///< used only by the second thread while one is pending
-  std::optional<PredictedState> predicted_; ///< of the pending factorisation
+  std::optional<FactorSource> predicted_;   ///< of the pending factorisation
   std::future<std::unique_ptr<BlockTriangularPreconditioner>> result_; ///< declared last: joined first
 };
 

@@ -1,6 +1,7 @@
 #include "solver/rbc/block_preconditioner.hpp"
 
 #include "solver/common/error.hpp"
+#include "solver/rbc/cholmod_analysis_lock.hpp"
 
 #include <Eigen/CholmodSupport>
 
@@ -48,10 +49,15 @@ void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, 
     for (Sparse::InnerIterator it(f->gradient, col); it; ++it) lumped(col) += it.value() * it.value() * inv_diag_a(it.row());
   for (Eigen::Index k = 0; k < np; ++k) schur.coeffRef(k, k) += schur_beta * lumped(k);
 
-  f->velocity.compute(a);
+  {
+    const std::lock_guard<std::mutex> lock(cholmod_analysis_mutex());
+    f->velocity.analyzePattern(a);
+    f->schur.analyzePattern(schur);
+  }
+  f->velocity.factorize(a);
   ensure_numerics(f->velocity.info() == Eigen::Success, "block preconditioner: the velocity block is not positive "
                   "definite (CHOLMOD status ", f->velocity.cholmod().status, ", ", nv, " unknowns)");
-  f->schur.compute(schur);
+  f->schur.factorize(schur);
   ensure_numerics(f->schur.info() == Eigen::Success, "block preconditioner: the Schur approximation is not positive "
                   "definite (CHOLMOD status ", f->schur.cholmod().status, ", ", np, " unknowns)");
   lambda_ = deflation_ = 0;

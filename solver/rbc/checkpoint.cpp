@@ -3,13 +3,15 @@
 #include "solver/common/atomic_file.hpp"
 #include "solver/common/error.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
 namespace rbc::coupled {
 namespace {
 
-// Format 2 adds the pending background factorisation's predicted state; format 1 files (every
+// Format 2 adds what the kept factors were made from (factor_sources.hpp); format 1 files (every
 // archived run's) are still read.
 constexpr char magic[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '2'};
 constexpr char magic_format1[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '1'};
@@ -107,8 +109,13 @@ struct Reader {
     s.inner_count = pod<int>();
     s.transmural_pressure_Pa = pod<double>();
     const auto n = static_cast<std::size_t>(P.position_m.cols());
-    require(P.type.size() == n && P.phase.size() == n && static_cast<std::size_t>(P.pressure_Pa.size()) == n &&
-                !s.membrane.empty(), "checkpoint '", name, "' is inconsistent");
+    auto sized = [n](const auto& v) { return static_cast<std::size_t>(v.size()) == n; };
+    require(P.type.size() == n && P.phase.size() == n && sized(P.pressure_Pa) && sized(P.number_density) &&
+                sized(P.density_kg_m3) && sized(P.viscosity_Pa_s) && P.velocity_m_s.cols() == P.position_m.cols() &&
+                !s.membrane.empty() && s.marker >= 0 && static_cast<std::size_t>(s.marker) < s.membrane.size() &&
+                std::all_of(s.membrane.begin(), s.membrane.end(),
+                            [n](int i) { return i >= 0 && static_cast<std::size_t>(i) < n; }),
+            "checkpoint '", name, "' is inconsistent");
     return s;
   }
 };
@@ -130,10 +137,12 @@ void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& c) {
       w.pod(sn.time_s);
       w.str(sn.file);
     }
-    w.pod(static_cast<std::uint8_t>(c.pending_factorisation.has_value()));
-    if (c.pending_factorisation) {
-      w.state(c.pending_factorisation->state);
-      w.pod(c.pending_factorisation->dt_s);
+    for (const auto* source : {&c.factors.pending, &c.factors.block, &c.factors.ldlt}) {
+      w.pod(static_cast<std::uint8_t>(source->has_value()));
+      if (*source) {
+        w.state((*source)->state);
+        w.pod((*source)->dt_s);
+      }
     }
     os.write(magic, sizeof magic); // trailer: a complete file ends with the magic again
     ensure_numerics(os.good(), "writing checkpoint ", tmp.string(), " failed");
@@ -163,9 +172,18 @@ Checkpoint read_checkpoint(const std::filesystem::path& dir, std::uint64_t expec
     const double t = r.pod<double>();
     c.snapshots.push_back({t, r.str()});
   }
-  if (!format1 && r.pod<std::uint8_t>() != 0) {
-    CoupledState predicted = r.state();
-    c.pending_factorisation = PredictedState{std::move(predicted), r.pod<double>()};
+  if (!format1) {
+    for (auto* source : {&c.factors.pending, &c.factors.block, &c.factors.ldlt}) {
+      const auto present = r.pod<std::uint8_t>();
+      require(present <= 1, "checkpoint '", path.string(), "' is corrupt (factor source flag ", int{present}, ")");
+      if (!present) continue;
+      CoupledState state = r.state();
+      const double dt = r.pod<double>();
+      require(std::isfinite(dt) && dt > 0 && state.particles.type == c.state.particles.type &&
+                  state.membrane == c.state.membrane,
+              "checkpoint '", path.string(), "' is corrupt (a factor source does not match the state)");
+      *source = FactorSource{std::move(state), dt};
+    }
   }
   char tail[8] = {};
   is.read(tail, sizeof tail);

@@ -2,8 +2,8 @@
 // Binary checkpoints of a coupled run: the full state in native doubles (so a restart
 // continues bitwise-identically), the run's output bookkeeping, and the hash of the case and
 // shape that produced it, so that a restart from another case is refused.
-#include "solver/rbc/background_factorisation.hpp"
 #include "solver/rbc/coupled_state.hpp"
+#include "solver/rbc/factor_sources.hpp"
 #include "solver/rbc/run_output.hpp"
 
 #include <cstdint>
@@ -20,9 +20,9 @@ struct Checkpoint {
   long next_checkpoint = 0;
   std::uintmax_t angles_bytes = 0;
   std::vector<Snapshot> snapshots;
-  /// With background_refactor_every_steps > 0: the predicted state whose factors the steps after
-  /// the checkpoint use (background_factorisation.hpp). Absent in checkpoints of format 1.
-  std::optional<PredictedState> pending_factorisation;
+  /// What the kept factors, and a background factorisation in progress, were made from (format 2;
+  /// all absent in a checkpoint of format 1, which every archived run wrote).
+  FactorSources factors;
 };
 
 inline constexpr const char* checkpoint_file = "checkpoint.bin";

@@ -140,6 +140,9 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
   }
   std::optional<Checkpoint> restart;
   if (o.restart_dir) restart = read_checkpoint(*o.restart_dir, hash);
+  require(!restart || !restart->factors.pending || p.background_refactor_every_steps > 0, "--restart ",
+          o.restart_dir ? o.restart_dir->string() : std::string(), ": the checkpoint holds a background "
+          "factorisation, but background_refactor_every_steps is 0");
   const bool same_dir = o.restart_dir && std::filesystem::weakly_canonical(*o.restart_dir) ==
                                              std::filesystem::weakly_canonical(o.out_dir);
   prepare_output_directory(o.out_dir, run_result_files(), o.force || same_dir);
@@ -165,7 +168,7 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
   CoupledStep step(p, channel, model);
   std::optional<PackingReport> packing;
   if (!restart && p.packing_iterations > 0) packing = step.pack(s, p.packing_iterations);
-  if (restart && restart->pending_factorisation) step.resume_factorisation(*restart->pending_factorisation);
+  if (restart) step.restore_factors(restart->factors, s.step);
   const double gamma_dot = std::abs(shear_rate_1_s(p));
   const double rate = gamma_dot > 0 ? gamma_dot : 1.0; // walls at rest: "gamma t" is t * 1 1/s
   log.line("rbc-run: Tsubota & Wada (2010) coupled MPS model; k_B = " + sci(model.bending.k_B_N) +
@@ -198,9 +201,8 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
     return std::pair{row, side};
   };
   auto checkpoint = [&]() {
-    Checkpoint c{hash, s, next_output, next_checkpoint, out.angles_bytes(), out.snapshots(), std::nullopt};
-    if (const PredictedState* pending = step.pending_factorisation()) c.pending_factorisation = *pending;
-    write_checkpoint(o.out_dir, c);
+    write_checkpoint(o.out_dir, Checkpoint{hash, s, next_output, next_checkpoint, out.angles_bytes(), out.snapshots(),
+                                           step.factor_sources()});
   };
   if (!restart) {
     measure(StepDiagnostics{});
@@ -217,6 +219,9 @@ int run_coupled(const RunOptions& o, std::ostream& terminal) {
       log.line(std::string("numerical failure: ") + e.what());
       throw;
     }
+    if (d.background_failed)
+      log.line("step " + std::to_string(s.step - 1) + ": the factors made in the background would not factorise; "
+               "the step factorised its own matrix");
     step_ms_sum += d.step_ms;
     solve_ms_sum += d.solve_ms;
     const auto [row, side] = measure(d);

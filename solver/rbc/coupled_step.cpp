@@ -6,6 +6,7 @@
 #include "solver/rbc/background_factorisation.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
 #include "solver/rbc/cell_measurement.hpp"
+#include "solver/rbc/cholmod_analysis_lock.hpp"
 #include "solver/rbc/implicit_springs.hpp"
 #include "solver/rbc/kept_preconditioner.hpp"
 #include "solver/mps/implicit_viscous_predictor.hpp"
@@ -89,25 +90,42 @@ bool CoupledStep::starts_factor_life(long step) const {
   return step % (background_ ? p_.background_refactor_every_steps : p_.refactor_every_steps) == 0;
 }
 
-const PredictedState* CoupledStep::pending_factorisation() const {
-  return background_ ? background_->pending_state() : nullptr;
+FactorSources CoupledStep::factor_sources() const {
+  FactorSources out;
+  if (background_ && background_->pending_state()) out.pending = *background_->pending_state();
+  if (block_source_) out.block = *block_source_;
+  if (ldlt_source_) out.ldlt = *ldlt_source_;
+  return out;
 }
 
-void CoupledStep::resume_factorisation(const PredictedState& predicted) {
-  ensure_numerics(background_ != nullptr, "resume_factorisation: background_refactor_every_steps is 0");
-  background_->launch(predicted);
+void CoupledStep::restore_factors(const FactorSources& sources, long step) {
+  require(!sources.pending || background_ != nullptr,
+          "restart: the checkpoint holds a background factorisation, but background_refactor_every_steps is 0");
+  if (sources.block && !starts_factor_life(step)) {
+    CoupledState work = sources.block->state;
+    block_ = factorise_block(flipped_system(work, sources.block->dt_s));
+    block_source_ = std::make_unique<FactorSource>(*sources.block);
+  }
+  if (sources.ldlt) {
+    CoupledState work = sources.ldlt->state;
+    factorise_ldlt(flipped_system(work, sources.ldlt->dt_s));
+    ldlt_source_ = std::make_unique<FactorSource>(*sources.ldlt);
+  }
+  if (sources.pending) background_->launch(*sources.pending);
 }
 
-bool CoupledStep::renew_factors(const CoupledState& s, double dt) {
+bool CoupledStep::renew_factors(const CoupledState& s, double dt, StepDiagnostics& d) {
   if (!starts_factor_life(s.step)) return false;
   if (!background_) return true;
   bool taken = false;
   if (background_->pending()) {
     try {
-      block_ = background_->take();
+      auto [factors, source] = background_->take();
+      block_ = std::move(factors);
+      block_source_ = std::make_unique<FactorSource>(std::move(source));
       taken = true;
     } catch (const NumericalError&) {
-      // The predicted matrix would not factorise: this step factorises its own instead.
+      d.background_failed = true; // this step factorises its own matrix instead
     }
   }
   background_->launch(background_->predict(s, dt, p_.background_refactor_every_steps));
@@ -481,6 +499,7 @@ bool CoupledStep::solve_block_triangular(const Eigen::SparseMatrix<double>& flip
   if (block_ && block_->rows() == unknowns_ && !refactor_step && gmres_converged(flipped, b, guess, block_.get(), g, x, d))
     return true;
   block_ = factorise_block(flipped);
+  block_source_ = std::make_unique<FactorSource>(FactorSource{*solving_state_, solving_dt_s_});
   ++d.factorisations;
   return gmres_converged(flipped, b, guess, block_.get(), g, x, d);
 }
@@ -493,6 +512,22 @@ std::unique_ptr<BlockTriangularPreconditioner> CoupledStep::factorise_block(cons
   return block;
 }
 
+void CoupledStep::factorise_ldlt(const Eigen::SparseMatrix<double>& flipped) {
+  factor_ = std::make_unique<Factor>();
+  // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
+  // each phase, so a failed ordering is an error message, not a null dereference.
+  {
+    const std::lock_guard<std::mutex> lock(cholmod_analysis_mutex());
+    factor_->analyzePattern(flipped);
+  }
+  ensure_numerics(factor_->cholmod().status == CHOLMOD_OK, "coupled solve: CHOLMOD analysis failed (status ",
+                  factor_->cholmod().status, ") at ", unknowns_, " unknowns");
+  factor_->factorize(flipped);
+  ensure_numerics(factor_->cholmod().status == CHOLMOD_OK && factor_->info() == Eigen::Success,
+                  "coupled solve: sparse LDL^T factorisation failed (CHOLMOD status ", factor_->cholmod().status,
+                  ") at ", unknowns_, " unknowns");
+}
+
 void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
                              const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step) {
   // Sparse LDL^T without pivoting: a quasi-definite matrix has one for every symmetric ordering
@@ -502,16 +537,8 @@ void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const E
   if (factor_ && factor_->rows() == unknowns_ && !refactor_step &&
       gmres_converged(flipped, b, guess, factor_.get(), GmresSettings{40, p_.coupled_gmres_tolerance, right}, x, d))
     return;
-  factor_ = std::make_unique<Factor>();
-  // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
-  // each phase, so a failed ordering is an error message, not a null dereference.
-  factor_->analyzePattern(flipped);
-  ensure_numerics(factor_->cholmod().status == CHOLMOD_OK, "coupled solve: CHOLMOD analysis failed (status ",
-                  factor_->cholmod().status, ") at ", unknowns_, " unknowns");
-  factor_->factorize(flipped);
-  ensure_numerics(factor_->cholmod().status == CHOLMOD_OK && factor_->info() == Eigen::Success,
-                  "coupled solve: sparse LDL^T factorisation failed (CHOLMOD status ", factor_->cholmod().status,
-                  ") at ", unknowns_, " unknowns");
+  factorise_ldlt(flipped);
+  ldlt_source_ = std::make_unique<FactorSource>(FactorSource{*solving_state_, solving_dt_s_});
   ++d.factorisations;
   // With the difference gradient the matrix is not symmetric and the factor (of its lower
   // triangle: the adjoint system) only preconditions it.
@@ -680,7 +707,7 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
   d.dt_s = dt;
   auto& P = s.particles;
 
-  const bool refactor_step = renew_factors(s, dt);
+  const bool refactor_step = renew_factors(s, dt, d);
   find_neighbours(s);
   compute_number_density(s, d);
   // Kept between steps: a fresh buffer every step cost its page faults (perf). A pair gives at most 14
@@ -693,7 +720,12 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
   Eigen::SparseMatrix<double> m(unknowns_, unknowns_);
   m.setFromTriplets(triplets_.begin(), triplets_.end());
   Eigen::VectorXd x;
+  // The factorisations of this solve record this state as their source (for checkpoints); its
+  // positions and velocities are still those of the step's start.
+  solving_state_ = &s;
+  solving_dt_s_ = dt;
   solve(m, rhs, initial_guess(s), x, d, refactor_step);
+  solving_state_ = nullptr;
 
   // Correction: the solved velocity, pressure and transmural pressure.
   for (int i = 0; i < P.size(); ++i) {

@@ -39,7 +39,8 @@ namespace rbc::coupled {
 
 class BackgroundFactorisation;
 class BlockTriangularPreconditioner;
-struct PredictedState;
+struct FactorSource;
+struct FactorSources;
 
 /// What one step measured (written to angles.csv and the log).
 struct StepDiagnostics {
@@ -52,6 +53,7 @@ struct StepDiagnostics {
   double inner_density_max_deviation = 0;  ///< max |n - n0|/n0 of inner fluid
   int collisions = 0;
   int factorisations = 0;   ///< preconditioner factorisations this step (0: GMRES with kept factors)
+  bool background_failed = false; ///< the background factors for this step would not factorise
   int iterations = 0;       ///< GMRES iterations (summed over a retry)
   int pairs_closer_than_0_6_d0 = 0;
   double min_pair_distance_m = 0;
@@ -115,11 +117,13 @@ public:
   /// written only there, so that a restart repeats the same solves.
   [[nodiscard]] bool starts_factor_life(long step) const;
 
-  /// With background_refactor_every_steps > 0: the predicted state whose factors the next steps
-  /// will use (for a checkpoint), or nullptr.
-  [[nodiscard]] const PredictedState* pending_factorisation() const;
-  /// On a restart: factorises again the predicted state a checkpoint stored.
-  void resume_factorisation(const PredictedState& predicted);
+  /// What the kept factors and a background factorisation in progress were made from (for a
+  /// checkpoint: factor_sources.hpp).
+  [[nodiscard]] FactorSources factor_sources() const;
+  /// On a restart at step `step`: makes the factors of `sources` again, so the next steps solve
+  /// exactly as the run that wrote the checkpoint would have (the block factors only where `step`
+  /// does not start a new factor life anyway), and restarts the background factorisation.
+  void restore_factors(const FactorSources& sources, long step);
 
 private:
   void find_neighbours(const CoupledState& s);
@@ -135,12 +139,14 @@ private:
                 Eigen::VectorXd& rhs, double dt) const;
   /// Installs the factors for this step if it starts a factor life: those made in the background
   /// for it, and starts the next ones. True if this step must factorise its own matrix instead.
-  bool renew_factors(const CoupledState& s, double dt);
+  bool renew_factors(const CoupledState& s, double dt, StepDiagnostics& d);
   void solve(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
              Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step);
   /// The coupled_preconditioner = "block_triangular" route; false if even a fresh factor failed.
   bool solve_block_triangular(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
                               const Eigen::VectorXd& guess, Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step);
+  /// factor_ = the LDL^T factor of `flipped`; throws NumericalError if CHOLMOD fails.
+  void factorise_ldlt(const Eigen::SparseMatrix<double>& flipped);
   /// The LDL^T route (and the fallback of the block one).
   void solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
                   Eigen::VectorXd& x, StepDiagnostics& d, bool refactor_step);
@@ -169,6 +175,9 @@ private:
   std::unique_ptr<Factor> factor_;
   std::unique_ptr<BlockTriangularPreconditioner> block_; ///< coupled_preconditioner = "block_triangular"
   std::unique_ptr<BackgroundFactorisation> background_;   ///< background_refactor_every_steps > 0
+  std::unique_ptr<FactorSource> block_source_, ldlt_source_; ///< what block_ and factor_ were made from
+  const CoupledState* solving_state_ = nullptr; ///< during advance(): the state whose step is solved
+  double solving_dt_s_ = 0;
   int unknowns_ = 0;
   int first_membrane_ = -1; ///< particle index of the first membrane particle (-1: no cell)
 };

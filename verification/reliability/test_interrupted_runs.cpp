@@ -319,6 +319,10 @@ void expect_same_as(const fs::path& dir, const fs::path& ref_dir) {
   EXPECT_EQ(read_text(dir / "membrane.pvd"), read_text(ref_dir / "membrane.pvd"));
   EXPECT_EQ(read_text(dir / "fluid.pvd"), read_text(ref_dir / "fluid.pvd"));
   EXPECT_EQ(last_membrane(dir), last_membrane(ref_dir)) << "last membrane snapshot differs";
+  // angles.csv has 10 significant digits and the snapshots single-precision points: the final
+  // checkpoint holds the state in native doubles, so equal bytes mean a bitwise equal run.
+  EXPECT_TRUE(read_text(dir / "checkpoint.bin") == read_text(ref_dir / "checkpoint.bin"))
+      << "the final checkpoints differ: the runs are not bitwise equal";
 }
 
 /// gamma_t of the last row of angles.csv.
@@ -498,6 +502,30 @@ TEST(BackgroundFactorisation, RestartAfterKillReproducesTheRun) {
   check_readable(dir);
   expect_same_as_uninterrupted_run(dir, end, log, factors);
 }
+
+/// Continued from the checkpoint a finished run writes at its last step (not one where the factors are
+/// renewed), to a later end: bitwise the run made to that end at once.
+class ContinuedRun : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ContinuedRun, FromTheFinalCheckpointIsTheLongerRun) {
+  const std::string factors = GetParam();
+  const fs::path dir = fresh_dir("continued_" + factors.substr(0, factors.find('=')));
+  const fs::path log = dir.parent_path() / (dir.filename().string() + ".log");
+  fs::remove(log);
+  // 31 steps of gamma_t 0.025: step 31 renews no factors with N = 2 (both settings).
+  const int first = wait_for(spawn(case_args(dir, "0.775", factors), log), 300);
+  ASSERT_TRUE(WIFEXITED(first) && WEXITSTATUS(first) == 0) << describe(first) << "\n" << read_text(log);
+  ASSERT_EQ(check_angles(dir), 32u);
+  const int again = wait_for(spawn(restart_args(dir, "1.025", factors), log), 300);
+  ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0) << describe(again) << "\n" << read_text(log);
+  EXPECT_EQ(check_angles(dir), 42u);
+  expect_same_as_uninterrupted_run(dir, "1.025", log, factors);
+}
+
+INSTANTIATE_TEST_SUITE_P(Factors, ContinuedRun,
+                         ::testing::Values("refactor_every_steps=2", "background_refactor_every_steps=2"),
+                         [](const auto& info) { return info.param[0] == 'r' ? std::string("OnTheSolversThread")
+                                                                             : std::string("InTheBackground"); });
 
 // ---- Numerical health: injected faults stop the run with a diagnostic (exit 3) and readable output ----
 struct Fault {

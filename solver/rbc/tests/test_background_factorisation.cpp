@@ -1,6 +1,7 @@
 // background_refactor_every_steps (background_factorisation.hpp): the step uses exactly the factors of
 // the state predicted N steps earlier, its results do not depend on how fast the second thread runs,
-// the prediction moves only mobile particles, and a checkpoint carries the predicted state.
+// METIS orderings on two threads at once are those of one thread, the prediction moves only mobile
+// particles, and a checkpoint carries the factors' sources (factor_sources.hpp).
 #include "solver/membrane/polygon.hpp"
 #include "solver/rbc/background_factorisation.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
@@ -18,6 +19,7 @@
 #include <iterator>
 #include <numbers>
 #include <thread>
+#include <vector>
 
 using namespace rbc::coupled;
 
@@ -75,15 +77,19 @@ TEST(BackgroundFactorisation, StepUsesTheFactorsOfTheStatePredictedTwoStepsEarli
   EXPECT_EQ(factorised[0], 1);
   for (int k = 1; k < 5; ++k) EXPECT_EQ(factorised[k], 0) << "step " << k;
   // Step 4 took the factors launched at step 2 and launched those for step 6, from its own state.
-  ASSERT_NE(step.pending_factorisation(), nullptr);
-  EXPECT_EQ(step.pending_factorisation()->state.step, 4);
+  const FactorSources sources = step.factor_sources();
+  ASSERT_TRUE(sources.pending.has_value());
+  EXPECT_EQ(sources.pending->state.step, 4);
+  ASSERT_TRUE(sources.block.has_value()); // the source of the factors in use: the prediction made at step 2
+  EXPECT_EQ(sources.block->state.step, 2);
+  EXPECT_FALSE(sources.ldlt.has_value());
 
   // The same factors, made here from s2 advanced two steps: lambda of the deflated uniform pressure
   // mode, a number of the whole factorisation, agrees to the last bit.
   CaseParameters q = p;
   q.background_refactor_every_steps = 0;
   CoupledStep reference(q, channel, model);
-  const PredictedState predicted = BackgroundFactorisation(p, channel, model).predict(s2, dt2, 2);
+  const FactorSource predicted = BackgroundFactorisation(p, channel, model).predict(s2, dt2, 2);
   CoupledState work = predicted.state;
   const double expected = reference.factorise_block(reference.flipped_system(work, dt2))->uniform_pressure_eigenvalue();
   CoupledState unadvanced = s2;
@@ -114,6 +120,26 @@ TEST(BackgroundFactorisation, ResultsDoNotDependOnHowFastTheSecondThreadRuns) {
   EXPECT_EQ(fast.transmural_pressure_Pa, slow.transmural_pressure_Pa);
 }
 
+TEST(BackgroundFactorisation, MetisOrderingsOnTwoThreadsAtOnceAreThoseOfOne) {
+  // METIS draws from the process's one rand() state (cholmod_analysis_lock.hpp): without the lock,
+  // two analyses at once interleave their draws and the orderings depend on timing. Lambda, a number
+  // of the whole factorisation, must come out to the last bit as in a factorisation made alone.
+  CaseParameters p;
+  p.block_factor_ordering = "metis";
+  CoupledState s = packed_state(p);
+  CoupledStep step(p, make_channel(p), make_membrane_model(p, ellipse()));
+  const Eigen::SparseMatrix<double> m = step.flipped_system(s, step.time_step(s));
+  const double alone = step.factorise_block(m)->uniform_pressure_eigenvalue();
+  std::vector<double> together(8, 0.0);
+  auto work = [&](std::size_t first) {
+    for (std::size_t k = first; k < together.size(); k += 2) together[k] = step.factorise_block(m)->uniform_pressure_eigenvalue();
+  };
+  std::thread other(work, 1);
+  work(0);
+  other.join();
+  for (std::size_t k = 0; k < together.size(); ++k) EXPECT_EQ(together[k], alone) << "factorisation " << k;
+}
+
 TEST(BackgroundFactorisation, PredictionMovesOnlyFluidAndMembraneParticlesWithinThePeriod) {
   const CaseParameters p = background_case(3);
   const Channel channel = make_channel(p);
@@ -121,7 +147,7 @@ TEST(BackgroundFactorisation, PredictionMovesOnlyFluidAndMembraneParticlesWithin
   auto& P = s.particles;
   for (int i = 0; i < P.size(); ++i) P.velocity_m_s.col(i) = Eigen::Vector2d(2.0 + 1e-3 * i, -0.5);
   const double dt = 1e-6;
-  const PredictedState out = BackgroundFactorisation(p, channel, make_membrane_model(p, ellipse())).predict(s, dt, 3);
+  const FactorSource out = BackgroundFactorisation(p, channel, make_membrane_model(p, ellipse())).predict(s, dt, 3);
   EXPECT_EQ(out.dt_s, dt);
   int moved = 0, wrapped = 0;
   for (int i = 0; i < P.size(); ++i) {
@@ -146,29 +172,35 @@ TEST(BackgroundFactorisation, PredictionMovesOnlyFluidAndMembraneParticlesWithin
   EXPECT_GT(wrapped, 0); // 6 um to the right: the particles near the right end come in at the left
 }
 
-TEST(BackgroundFactorisation, CheckpointCarriesThePredictedState) {
+TEST(BackgroundFactorisation, CheckpointCarriesTheFactorSources) {
   const CaseParameters p = background_case(2);
   const CoupledState s = packed_state(p);
-  const PredictedState predicted =
+  const FactorSource predicted =
       BackgroundFactorisation(p, make_channel(p), make_membrane_model(p, ellipse())).predict(s, 4e-5, 2);
   const auto dir = std::filesystem::temp_directory_path() / "rbc_background_checkpoint";
   std::filesystem::create_directories(dir);
   Checkpoint c;
   c.case_hash = 7;
   c.state = s;
-  c.pending_factorisation = predicted;
+  c.factors.pending = predicted;
+  c.factors.ldlt = FactorSource{s, 3e-5};
   write_checkpoint(dir, c);
   const Checkpoint back = read_checkpoint(dir, 7);
-  ASSERT_TRUE(back.pending_factorisation.has_value());
-  EXPECT_EQ(back.pending_factorisation->dt_s, 4e-5);
-  EXPECT_TRUE(same_bits(back.pending_factorisation->state.particles.position_m, predicted.state.particles.position_m));
+  ASSERT_TRUE(back.factors.pending.has_value());
+  EXPECT_FALSE(back.factors.block.has_value());
+  ASSERT_TRUE(back.factors.ldlt.has_value());
+  EXPECT_EQ(back.factors.pending->dt_s, 4e-5);
+  EXPECT_EQ(back.factors.ldlt->dt_s, 3e-5);
+  EXPECT_TRUE(same_bits(back.factors.pending->state.particles.position_m, predicted.state.particles.position_m));
+  EXPECT_TRUE(same_bits(back.factors.ldlt->state.particles.position_m, s.particles.position_m));
   EXPECT_TRUE(same_bits(back.state.particles.position_m, s.particles.position_m));
-  c.pending_factorisation.reset();
+  c.factors = {};
   write_checkpoint(dir, c);
-  EXPECT_FALSE(read_checkpoint(dir, 7).pending_factorisation.has_value());
+  const Checkpoint none = read_checkpoint(dir, 7);
+  EXPECT_FALSE(none.factors.pending || none.factors.block || none.factors.ldlt);
 
-  // Format 1 (every archived run's checkpoint) is format 2 without the pending-state flag byte before
-  // the trailer, with '1' in both magics: still read, with nothing pending.
+  // Format 1 (every archived run's checkpoint) is format 2 without the three factor-source flag bytes
+  // before the trailer, with '1' in both magics: still read, with no factor sources.
   const auto file = dir / checkpoint_file;
   std::string bytes;
   {
@@ -177,13 +209,13 @@ TEST(BackgroundFactorisation, CheckpointCarriesThePredictedState) {
   }
   ASSERT_GT(bytes.size(), 17u);
   ASSERT_EQ(bytes.substr(0, 8), "RBCCKPT2");
-  ASSERT_EQ(bytes[bytes.size() - 9], '\0'); // the flag: nothing pending
-  bytes.erase(bytes.size() - 9, 1);
+  ASSERT_EQ(bytes.substr(bytes.size() - 11, 3), std::string(3, '\0')); // the flags: no sources
+  bytes.erase(bytes.size() - 11, 3);
   bytes[7] = '1';
   bytes[bytes.size() - 1] = '1';
   { std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes; }
   const Checkpoint old = read_checkpoint(dir, 7);
-  EXPECT_FALSE(old.pending_factorisation.has_value());
+  EXPECT_FALSE(old.factors.pending || old.factors.block || old.factors.ldlt);
   EXPECT_TRUE(same_bits(old.state.particles.position_m, s.particles.position_m));
   std::filesystem::remove_all(dir);
 }
