@@ -16,8 +16,9 @@
 // compete (28 % slower): solver/rbc/BENCHMARKS.md.
 //
 // The schedule depends on step numbers only, never on how fast the threads run, so a run is bitwise
-// reproducible. A checkpoint at an N-th step stores the predicted state whose factors the next N steps
-// use, and a restart factorises it again: the same matrix gives the same factors.
+// reproducible (CHOLMOD's analyses run under one lock: cholmod_analysis_lock.hpp). A checkpoint
+// stores the predicted state of the pending factorisation and the one the factors in use came from
+// (factor_sources.hpp), and a restart factorises them again: the same matrix gives the same factors.
 #include "solver/rbc/case_parameters.hpp"
 #include "solver/rbc/factor_sources.hpp"
 
