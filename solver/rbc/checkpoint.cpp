@@ -7,14 +7,17 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <vector>
 
 namespace rbc::coupled {
 namespace {
 
-// Format 2 adds what the kept factors were made from (factor_sources.hpp); format 1 files (every
-// archived run's) are still read.
-constexpr char magic[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '2'};
+// Format 3 adds what the kept factors were made from (factor_sources.hpp). Still read: format 1
+// (every archived run's, no sources) and format 2 (development builds of 2026-12-22, b30ee9f: the
+// pending background factorisation only).
+constexpr char magic[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '3'};
 constexpr char magic_format1[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '1'};
+constexpr char magic_format2[8] = {'R', 'B', 'C', 'C', 'K', 'P', 'T', '2'};
 
 struct Writer {
   std::ofstream& os;
@@ -157,7 +160,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& dir, std::uint64_t expec
   char head[8] = {};
   is.read(head, sizeof head);
   const bool format1 = is.good() && std::memcmp(head, magic_format1, sizeof magic_format1) == 0;
-  require(is.good() && (format1 || std::memcmp(head, magic, sizeof magic) == 0), "'", path.string(),
+  const bool format2 = is.good() && std::memcmp(head, magic_format2, sizeof magic_format2) == 0;
+  require(is.good() && (format1 || format2 || std::memcmp(head, magic, sizeof magic) == 0), "'", path.string(),
           "' is not an rbc-run checkpoint");
   Checkpoint c;
   c.case_hash = r.pod<std::uint64_t>();
@@ -173,7 +177,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& dir, std::uint64_t expec
     c.snapshots.push_back({t, r.str()});
   }
   if (!format1) {
-    for (auto* source : {&c.factors.pending, &c.factors.block, &c.factors.ldlt}) {
+    std::vector<std::optional<FactorSource>*> sources{&c.factors.pending};
+    if (!format2) sources.insert(sources.end(), {&c.factors.block, &c.factors.ldlt});
+    for (auto* source : sources) {
       const auto present = r.pod<std::uint8_t>();
       require(present <= 1, "checkpoint '", path.string(), "' is corrupt (factor source flag ", int{present}, ")");
       if (!present) continue;

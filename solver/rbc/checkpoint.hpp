@@ -20,8 +20,10 @@ struct Checkpoint {
   long next_checkpoint = 0;
   std::uintmax_t angles_bytes = 0;
   std::vector<Snapshot> snapshots;
-  /// What the kept factors, and a background factorisation in progress, were made from (format 2;
-  /// all absent in a checkpoint of format 1, which every archived run wrote).
+  /// What the kept factors, and a background factorisation in progress, were made from (format 3).
+  /// A checkpoint of format 1 (every archived run's) has none: its restart makes the factors of its
+  /// own first step, which is bitwise the uninterrupted run only where that step starts a new factor
+  /// life and no LDL^T factor kept from an earlier fallback is needed later.
   FactorSources factors;
 };
 

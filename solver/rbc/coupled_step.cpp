@@ -101,9 +101,13 @@ FactorSources CoupledStep::factor_sources() const {
 void CoupledStep::restore_factors(const FactorSources& sources, long step) {
   require(!sources.pending || background_ != nullptr,
           "restart: the checkpoint holds a background factorisation, but background_refactor_every_steps is 0");
-  if (sources.block && !starts_factor_life(step)) {
-    CoupledState work = sources.block->state;
-    block_ = factorise_block(flipped_system(work, sources.block->dt_s));
+  if (sources.block) {
+    // A step that starts a factor life makes its own block factors: only the source is kept, so
+    // that a checkpoint written before any step (nothing left to run) still holds it.
+    if (!starts_factor_life(step)) {
+      CoupledState work = sources.block->state;
+      block_ = factorise_block(flipped_system(work, sources.block->dt_s));
+    }
     block_source_ = std::make_unique<FactorSource>(*sources.block);
   }
   if (sources.ldlt) {
@@ -513,19 +517,20 @@ std::unique_ptr<BlockTriangularPreconditioner> CoupledStep::factorise_block(cons
 }
 
 void CoupledStep::factorise_ldlt(const Eigen::SparseMatrix<double>& flipped) {
-  factor_ = std::make_unique<Factor>();
+  auto factor = std::make_unique<Factor>();
   // Eigen's CholmodBase does not check cholmod_analyze's result: check CHOLMOD's status after
   // each phase, so a failed ordering is an error message, not a null dereference.
   {
     const std::lock_guard<std::mutex> lock(cholmod_analysis_mutex());
-    factor_->analyzePattern(flipped);
+    factor->analyzePattern(flipped);
   }
-  ensure_numerics(factor_->cholmod().status == CHOLMOD_OK, "coupled solve: CHOLMOD analysis failed (status ",
-                  factor_->cholmod().status, ") at ", unknowns_, " unknowns");
-  factor_->factorize(flipped);
-  ensure_numerics(factor_->cholmod().status == CHOLMOD_OK && factor_->info() == Eigen::Success,
-                  "coupled solve: sparse LDL^T factorisation failed (CHOLMOD status ", factor_->cholmod().status,
+  ensure_numerics(factor->cholmod().status == CHOLMOD_OK, "coupled solve: CHOLMOD analysis failed (status ",
+                  factor->cholmod().status, ") at ", unknowns_, " unknowns");
+  factor->factorize(flipped);
+  ensure_numerics(factor->cholmod().status == CHOLMOD_OK && factor->info() == Eigen::Success,
+                  "coupled solve: sparse LDL^T factorisation failed (CHOLMOD status ", factor->cholmod().status,
                   ") at ", unknowns_, " unknowns");
+  factor_ = std::move(factor); // only a factor that succeeded replaces the kept one and its source
 }
 
 void CoupledStep::solve_ldlt(const Eigen::SparseMatrix<double>& flipped, const Eigen::VectorXd& b,
@@ -724,8 +729,8 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
   // positions and velocities are still those of the step's start.
   solving_state_ = &s;
   solving_dt_s_ = dt;
+  struct Forget { const CoupledState*& state; ~Forget() { state = nullptr; } } forget{solving_state_};
   solve(m, rhs, initial_guess(s), x, d, refactor_step);
-  solving_state_ = nullptr;
 
   // Correction: the solved velocity, pressure and transmural pressure.
   for (int i = 0; i < P.size(); ++i) {

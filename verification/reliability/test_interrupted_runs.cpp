@@ -512,7 +512,7 @@ TEST_P(ContinuedRun, FromTheFinalCheckpointIsTheLongerRun) {
   const fs::path dir = fresh_dir("continued_" + factors.substr(0, factors.find('=')));
   const fs::path log = dir.parent_path() / (dir.filename().string() + ".log");
   fs::remove(log);
-  // 31 steps of gamma_t 0.025: step 31 renews no factors with N = 2 (both settings).
+  // 31 steps of gamma_t 0.025: step 31 renews no factors (every 2 steps, or every 10 with ldlt).
   const int first = wait_for(spawn(case_args(dir, "0.775", factors), log), 300);
   ASSERT_TRUE(WIFEXITED(first) && WEXITSTATUS(first) == 0) << describe(first) << "\n" << read_text(log);
   ASSERT_EQ(check_angles(dir), 32u);
@@ -523,9 +523,13 @@ TEST_P(ContinuedRun, FromTheFinalCheckpointIsTheLongerRun) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Factors, ContinuedRun,
-                         ::testing::Values("refactor_every_steps=2", "background_refactor_every_steps=2"),
-                         [](const auto& info) { return info.param[0] == 'r' ? std::string("OnTheSolversThread")
-                                                                             : std::string("InTheBackground"); });
+                         ::testing::Values("refactor_every_steps=2", "background_refactor_every_steps=2",
+                                           "coupled_preconditioner=ldlt"),
+                         [](const auto& info) {
+                           return info.param[0] == 'r'   ? std::string("OnTheSolversThread")
+                                  : info.param[0] == 'b' ? std::string("InTheBackground")
+                                                         : std::string("LdltFactor");
+                         });
 
 // ---- Numerical health: injected faults stop the run with a diagnostic (exit 3) and readable output ----
 struct Fault {

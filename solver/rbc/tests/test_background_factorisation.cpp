@@ -199,23 +199,32 @@ TEST(BackgroundFactorisation, CheckpointCarriesTheFactorSources) {
   const Checkpoint none = read_checkpoint(dir, 7);
   EXPECT_FALSE(none.factors.pending || none.factors.block || none.factors.ldlt);
 
-  // Format 1 (every archived run's checkpoint) is format 2 without the three factor-source flag bytes
-  // before the trailer, with '1' in both magics: still read, with no factor sources.
+  // Older formats, made from this one: format 1 (every archived run's checkpoint) has no factor-source
+  // flags before the trailer, format 2 (b30ee9f) only the pending one. Both are still read.
   const auto file = dir / checkpoint_file;
-  std::string bytes;
-  {
+  auto bytes_of = [&] {
     std::ifstream in(file, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  ASSERT_GT(bytes.size(), 17u);
-  ASSERT_EQ(bytes.substr(0, 8), "RBCCKPT2");
-  ASSERT_EQ(bytes.substr(bytes.size() - 11, 3), std::string(3, '\0')); // the flags: no sources
-  bytes.erase(bytes.size() - 11, 3);
-  bytes[7] = '1';
-  bytes[bytes.size() - 1] = '1';
-  { std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes; }
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  auto rewrite = [&](std::string bytes, std::size_t drop_flags, char format) {
+    bytes.erase(bytes.size() - 8 - drop_flags, drop_flags);
+    bytes[7] = format;
+    bytes[bytes.size() - 1] = format;
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  };
+  const std::string without = bytes_of();
+  ASSERT_EQ(without.substr(0, 8), "RBCCKPT3");
+  ASSERT_EQ(without.substr(without.size() - 11, 3), std::string(3, '\0')); // the three flags: no sources
+  rewrite(without, 3, '1');
   const Checkpoint old = read_checkpoint(dir, 7);
   EXPECT_FALSE(old.factors.pending || old.factors.block || old.factors.ldlt);
   EXPECT_TRUE(same_bits(old.state.particles.position_m, s.particles.position_m));
+  c.factors.pending = predicted; // format 2 with a pending factorisation: its two later flags dropped
+  write_checkpoint(dir, c);
+  rewrite(bytes_of(), 2, '2');
+  const Checkpoint format2 = read_checkpoint(dir, 7);
+  ASSERT_TRUE(format2.factors.pending.has_value());
+  EXPECT_FALSE(format2.factors.block || format2.factors.ldlt);
+  EXPECT_TRUE(same_bits(format2.factors.pending->state.particles.position_m, predicted.state.particles.position_m));
   std::filesystem::remove_all(dir);
 }
