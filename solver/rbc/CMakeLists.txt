@@ -28,6 +28,8 @@ rbc_add_gtest(test_rbc_block_preconditioner LABEL unit SOURCES tests/test_block_
   LIBRARIES rbc_coupled TIMEOUT 120)
 rbc_add_gtest(test_rbc_background_factorisation LABEL unit SOURCES tests/test_background_factorisation.cpp
   LIBRARIES rbc_coupled TIMEOUT 120)
+rbc_add_gtest(test_rbc_shifting_rate LABEL unit SOURCES tests/test_shifting_rate.cpp LIBRARIES rbc_coupled
+  tomlplusplus::tomlplusplus TIMEOUT 120)
 
 # ---- rbc-run with bad input: non-zero exit, a message naming the problem, nothing written. ----
 set(RBC_TEST_SHAPE ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/ellipse_shape.csv)

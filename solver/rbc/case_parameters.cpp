@@ -87,6 +87,12 @@ std::vector<KeyInfo> make_table() {
                       "sweeps of initial particle packing (shifting with the membrane and walls frozen, no "
                       "particle allowed across the membrane) before t = 0, so the run starts from a relaxed "
                       "number density instead of the gaps the safe-distance removal leaves (0 = off)"));
+  t.push_back(real("packing_shifting_beta", "1", &P::packing_shifting_beta, 0.0, 1.0, false,
+                   "shifting strength beta of the initial packing sweeps, 0 = that of shifting_beta (the only "
+                   "choice before this key: a run with another shifting_beta then also starts from another "
+                   "packing; set it to compare shifting rates from one initial state)", true,
+                   "0 (= shifting_beta)"));
+  t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // 0; added on 2026-12-22, after the archived runs' checkpoints
   t.push_back(real("courant", "1", &P::courant, 0.0, 2.0, true,
                    "time step = courant*d0/max(u0, max speed), at most dt_max_s"));
   t.push_back(real("dt_max_s", "s", &P::dt_max_s, 0.0, 1.0, true,
@@ -193,7 +199,14 @@ std::vector<KeyInfo> make_table() {
   t.push_back(real("shifting_beta", "1", &P::shifting_beta, 0.0, 1.0, false,
                    "particle-shifting strength beta for fluid particles (0 = off)"));
   t.push_back(real("shifting_cap_over_d0", "1", &P::shifting_cap_over_d0, 0.0, 0.5, false,
-                   "largest shift per step / d0"));
+                   "largest shift per step / d0 (at shifting_reference_dt_s if that is set)"));
+  t.push_back(real("shifting_reference_dt_s", "s", &P::shifting_reference_dt_s, 0.0, 1.0, false,
+                   "0: shifting_beta and shifting_cap_over_d0 act per step, so halving the step doubles the "
+                   "shifting per unit time. > 0: they are the values at this step, and a step dt uses them times "
+                   "dt/shifting_reference_dt_s, a shifting rate per unit time independent of the step (4e-5 s "
+                   "keeps the canonical Courant-1 run unchanged). The tumbling period follows that rate (studies "
+                   "README, findings 21 and 22)"));
+  t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // 0; added on 2026-12-22, after the archived runs' checkpoints
   t.push_back(KeyInfo{"shifting_sees_membrane", "-", KeyKind::boolean, &P::shifting_sees_membrane, 0, 0, false, {},
                       {}, true,
                       "whether membrane particles count as neighbours in the shifting sum. true keeps fluid off "
@@ -322,6 +335,15 @@ double capillary_number_from_k_b(const CaseParameters& p, double k_b_N) {
 double printed_capillary_number(double mu_out_Pa_s, double l_rbc_m, double r_rbc_m, double shear_rate_1_s,
                                 double k_b_N, double l0_m) {
   return mu_out_Pa_s * l_rbc_m * l_rbc_m * r_rbc_m * shear_rate_1_s / (k_b_N * l0_m);
+}
+
+ShiftingStrength shifting_strength(const CaseParameters& p, double dt_s) {
+  const double scale = p.shifting_reference_dt_s > 0.0 ? dt_s / p.shifting_reference_dt_s : 1.0;
+  return {p.shifting_beta * scale, p.shifting_cap_over_d0 * p.d0_m * scale};
+}
+
+double packing_beta(const CaseParameters& p) {
+  return p.packing_shifting_beta > 0.0 ? p.packing_shifting_beta : p.shifting_beta;
 }
 
 double stretch_constant_N(const CaseParameters& p) { return p.kl_over_kb * bending_constant_N(p); }

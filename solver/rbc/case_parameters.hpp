@@ -36,6 +36,7 @@ struct CaseParameters {
   double safe_distance_over_d0 = 0.8;     ///< plasma lattice sites nearer the membrane stay empty
   double inner_min_distance_over_d0 = 0.5; ///< inner sites nearer the membrane are never used
   long packing_iterations = 300;          ///< initial particle packing sweeps (0 = off)
+  double packing_shifting_beta = 0.0;     ///< shifting strength of those sweeps; 0 = shifting_beta
   double courant = 1.0;
   double dt_max_s = 4.0e-5;             ///< upper bound of the time step (walls at rest)
   // Coupled solve (see coupled_step.hpp)
@@ -57,6 +58,7 @@ struct CaseParameters {
   double collision_restitution = 0.2;
   double shifting_beta = 0.1;
   double shifting_cap_over_d0 = 0.05;
+  double shifting_reference_dt_s = 0.0; ///< > 0: beta and cap hold at this step, scaled by dt/it
   bool shifting_sees_membrane = true;
   std::string wall_velocity = "prescribed"; ///< what a wall or dummy particle lends the viscous term
   std::string viscous_pairs_across_membrane = "kept"; ///< plasma-inner pairs in the viscous term
@@ -127,6 +129,20 @@ double capillary_number_from_k_b(const CaseParameters& p, double k_b_N);
 /// Ca_B as printed in Sec. II C: mu_out l_RBC² R_RBC γ̇ / (k_B l0).
 double printed_capillary_number(double mu_out_Pa_s, double l_rbc_m, double r_rbc_m,
                                 double shear_rate_1_s, double k_b_N, double l0_m);
+
+/// The per-step particle shift of a step dt: strength beta and largest shift [m]. With
+/// shifting_reference_dt_s = 0 they are shifting_beta and shifting_cap_over_d0 d0 at every step, so
+/// the shifting per unit time grows as dt falls; with a reference step both scale by
+/// dt / shifting_reference_dt_s, which keeps the drift they impose per unit time fixed.
+struct ShiftingStrength {
+  double beta = 0.0;
+  double cap_m = 0.0;
+};
+ShiftingStrength shifting_strength(const CaseParameters& p, double dt_s);
+
+/// Shifting strength of the initial packing sweeps (not time steps, so never scaled):
+/// packing_shifting_beta, or shifting_beta where that is 0.
+double packing_beta(const CaseParameters& p);
 
 /// Stretch constant k_L = (k_L/k_B) k_B [N].
 double stretch_constant_N(const CaseParameters& p);

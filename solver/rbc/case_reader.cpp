@@ -185,6 +185,18 @@ void refuse_keys_without_effect(const CaseParameters& p) {
           "case key 'refactor_every_steps' = ", p.refactor_every_steps, " has no effect with "
           "background_refactor_every_steps = ", p.background_refactor_every_steps, " (the factors are then renewed "
           "every background_refactor_every_steps steps): remove one of them");
+  require(p.packing_iterations > 0 || p.packing_shifting_beta == defaults.packing_shifting_beta,
+          "case key 'packing_shifting_beta' = ", shortest(p.packing_shifting_beta),
+          " has no effect with packing_iterations = 0: remove one of them");
+  if (p.shifting_reference_dt_s > 0.0) {
+    // The step never exceeds dt_max_s, so this bounds the scaled per-step values of every step.
+    const ShiftingStrength largest = shifting_strength(p, p.dt_max_s);
+    require(largest.beta <= 1.0 && largest.cap_m <= 0.5 * p.d0_m, "case keys 'shifting_beta' = ",
+            shortest(p.shifting_beta), " and 'shifting_cap_over_d0' = ", shortest(p.shifting_cap_over_d0),
+            " at 'shifting_reference_dt_s' = ", shortest(p.shifting_reference_dt_s), " become ",
+            shortest(largest.beta), " and ", shortest(largest.cap_m / p.d0_m), " at the largest step 'dt_max_s' = ",
+            shortest(p.dt_max_s), ", beyond their ranges [0, 1] and [0, 0.5]: lower dt_max_s or raise the reference step");
+  }
 }
 
 /// Cross-key rules: exclusive pairs, and sizes that make a channel at all.

@@ -602,10 +602,10 @@ int CoupledStep::apply_collisions(CoupledState& s) const {
   return count;
 }
 
-double CoupledStep::shift_fluid_particles(CoupledState& s, bool sees_membrane) const {
+double CoupledStep::shift_fluid_particles(CoupledState& s, ShiftingStrength strength, bool sees_membrane) const {
   // delta r_i = -beta d0 sum_j (w_ij/n0) r_ij/|r_ij|, capped; on the pairs of this step with
   // separations advanced by the step's velocities. Membrane and walls are not shifted.
-  if (p_.shifting_beta <= 0) return 0.0;
+  if (strength.beta <= 0) return 0.0;
   auto& P = s.particles;
   Eigen::Matrix2Xd shift = Eigen::Matrix2Xd::Zero(2, P.size());
   for (const auto& q : pairs_) {
@@ -618,11 +618,11 @@ double CoupledStep::shift_fluid_particles(CoupledState& s, bool sees_membrane) c
     shift.col(q.i) -= w / pressure_.n0 * e;
     shift.col(q.j) += w / pressure_.n0 * e;
   }
-  const double cap = p_.shifting_cap_over_d0 * p_.d0_m;
+  const double cap = strength.cap_m;
   double largest = 0.0;
   for (int i = 0; i < P.size(); ++i) {
     if (P.type[static_cast<std::size_t>(i)] != ParticleType::fluid) continue;
-    Eigen::Vector2d dr = p_.shifting_beta * p_.d0_m * shift.col(i);
+    Eigen::Vector2d dr = strength.beta * p_.d0_m * shift.col(i);
     if (dr.norm() > cap) dr *= cap / dr.norm();
     P.position_m.col(i) += dr;
     largest = std::max(largest, dr.norm());
@@ -660,7 +660,8 @@ std::string PackingReport::text() const {
 PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
   require(!s.membrane.empty(), "initial packing needs a cell: it keeps each phase on its side of the membrane");
   PackingReport r;
-  r.iterations = p_.shifting_beta > 0 ? iterations : 0; // the sweeps are shifting sweeps
+  const ShiftingStrength packing{packing_beta(p_), p_.shifting_cap_over_d0 * p_.d0_m};
+  r.iterations = packing.beta > 0 ? iterations : 0; // the sweeps are shifting sweeps
   StepDiagnostics d;
   find_neighbours(s);
   compute_number_density(s, d);
@@ -672,7 +673,7 @@ PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
   for (long k = 0; k < r.iterations; ++k) {
     const Eigen::Matrix2Xd before = P.position_m;
     // Packing always counts the membrane: without it the sweeps pile fluid onto the membrane.
-    r.largest_last_shift_m = shift_fluid_particles(s, true);
+    r.largest_last_shift_m = shift_fluid_particles(s, packing, true);
     for (int i = 0; i < P.size(); ++i) {
       if (P.type[static_cast<std::size_t>(i)] != ParticleType::fluid) continue;
       const Eigen::Vector2d x = P.position_m.col(i);
@@ -749,7 +750,7 @@ StepDiagnostics CoupledStep::advance(CoupledState& s, double dt) {
     q.r_ij_m += dt * (P.velocity_m_s.col(q.j) - P.velocity_m_s.col(q.i));
     q.distance_m = q.r_ij_m.norm();
   }
-  shift_fluid_particles(s, p_.shifting_sees_membrane);
+  shift_fluid_particles(s, shifting_strength(p_, dt), p_.shifting_sees_membrane);
   wrap_periodic(s);
   d.min_pair_distance_m = 1e300;
   for (const auto& q : pairs_) {

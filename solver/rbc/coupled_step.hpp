@@ -155,7 +155,7 @@ private:
   [[nodiscard]] Eigen::VectorXd initial_guess(const CoupledState& s) const;
   int apply_collisions(CoupledState& s) const;
   /// Returns the largest shift applied [m].
-  double shift_fluid_particles(CoupledState& s, bool sees_membrane) const;
+  double shift_fluid_particles(CoupledState& s, ShiftingStrength strength, bool sees_membrane) const;
   void wrap_periodic(CoupledState& s) const;
   [[nodiscard]] double min_fluid_pair_distance(const CoupledState& s) const;
 

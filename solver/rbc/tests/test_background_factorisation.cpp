@@ -2,12 +2,12 @@
 // the state predicted N steps earlier, its results do not depend on how fast the second thread runs,
 // METIS orderings on two threads at once are those of one thread, the prediction moves only mobile
 // particles, and a checkpoint carries the factors' sources (factor_sources.hpp).
-#include "solver/membrane/polygon.hpp"
 #include "solver/rbc/background_factorisation.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
 #include "solver/rbc/cell_placement.hpp"
 #include "solver/rbc/checkpoint.hpp"
 #include "solver/rbc/coupled_step.hpp"
+#include "solver/rbc/tests/ellipse_cell.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,22 +17,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <numbers>
 #include <thread>
 #include <vector>
 
 using namespace rbc::coupled;
+using rbc::coupled::test_cells::ellipse_shape;
 
 namespace {
-rbc::membrane::ShapeFile ellipse() {
-  Eigen::Matrix2Xd r(2, 48);
-  for (int k = 0; k < 48; ++k) {
-    const double t = 2 * std::numbers::pi * k / 48;
-    r.col(k) = Eigen::Vector2d(3.8e-6 * std::cos(t), 1.3e-6 * std::sin(t));
-  }
-  return {r, rbc::membrane::turning_angles(r)};
-}
-
 CaseParameters background_case(long every) {
   CaseParameters p;
   p.background_refactor_every_steps = every;
@@ -41,7 +32,7 @@ CaseParameters background_case(long every) {
 
 /// The canonical channel with a packed 3.8 x 1.3 um ellipse (a cell that turns, so the factors age).
 CoupledState packed_state(const CaseParameters& p) {
-  const auto shape = ellipse();
+  const auto shape = ellipse_shape();
   PlacementReport report;
   CoupledState s = place_cell(p, make_channel(p), shape, report);
   CoupledStep(p, make_channel(p), make_membrane_model(p, shape)).pack(s, 50);
@@ -55,7 +46,7 @@ bool same_bits(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {
 
 TEST(BackgroundFactorisation, StepUsesTheFactorsOfTheStatePredictedTwoStepsEarlier) {
   const CaseParameters p = background_case(2);
-  const auto shape = ellipse();
+  const auto shape = ellipse_shape();
   const Channel channel = make_channel(p);
   const MembraneModel model = make_membrane_model(p, shape);
   CoupledState s = packed_state(p);
@@ -104,7 +95,7 @@ TEST(BackgroundFactorisation, ResultsDoNotDependOnHowFastTheSecondThreadRuns) {
   // Once with the solver's thread waiting 50 ms before each step (the background factors are always
   // ready when taken), once without (they are often still being made): bitwise the same state.
   const CaseParameters p = background_case(2);
-  const auto shape = ellipse();
+  const auto shape = ellipse_shape();
   auto run = [&](bool wait) {
     CoupledState s = packed_state(p);
     CoupledStep step(p, make_channel(p), make_membrane_model(p, shape));
@@ -127,7 +118,7 @@ TEST(BackgroundFactorisation, MetisOrderingsOnTwoThreadsAtOnceAreThoseOfOne) {
   CaseParameters p;
   p.block_factor_ordering = "metis";
   CoupledState s = packed_state(p);
-  CoupledStep step(p, make_channel(p), make_membrane_model(p, ellipse()));
+  CoupledStep step(p, make_channel(p), make_membrane_model(p, ellipse_shape()));
   const Eigen::SparseMatrix<double> m = step.flipped_system(s, step.time_step(s));
   const double alone = step.factorise_block(m)->uniform_pressure_eigenvalue();
   std::vector<double> together(8, 0.0);
@@ -147,7 +138,7 @@ TEST(BackgroundFactorisation, PredictionMovesOnlyFluidAndMembraneParticlesWithin
   auto& P = s.particles;
   for (int i = 0; i < P.size(); ++i) P.velocity_m_s.col(i) = Eigen::Vector2d(2.0 + 1e-3 * i, -0.5);
   const double dt = 1e-6;
-  const FactorSource out = BackgroundFactorisation(p, channel, make_membrane_model(p, ellipse())).predict(s, dt, 3);
+  const FactorSource out = BackgroundFactorisation(p, channel, make_membrane_model(p, ellipse_shape())).predict(s, dt, 3);
   EXPECT_EQ(out.dt_s, dt);
   int moved = 0, wrapped = 0;
   for (int i = 0; i < P.size(); ++i) {
@@ -176,7 +167,7 @@ TEST(BackgroundFactorisation, CheckpointCarriesTheFactorSources) {
   const CaseParameters p = background_case(2);
   const CoupledState s = packed_state(p);
   const FactorSource predicted =
-      BackgroundFactorisation(p, make_channel(p), make_membrane_model(p, ellipse())).predict(s, 4e-5, 2);
+      BackgroundFactorisation(p, make_channel(p), make_membrane_model(p, ellipse_shape())).predict(s, 4e-5, 2);
   const auto dir = std::filesystem::temp_directory_path() / "rbc_background_checkpoint";
   std::filesystem::create_directories(dir);
   Checkpoint c;

@@ -4,11 +4,11 @@
 // coupled system, the right-preconditioned GMRES of the step stops on the true residual, and bad
 // input is an error, not a crash.
 #include "solver/common/error.hpp"
-#include "solver/membrane/polygon.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
 #include "solver/rbc/cell_placement.hpp"
 #include "solver/rbc/coupled_step.hpp"
 #include "solver/rbc/kept_preconditioner.hpp"
+#include "solver/rbc/tests/ellipse_cell.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseLU>
@@ -17,7 +17,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -29,17 +28,9 @@ namespace {
 /// in the channel of `p` and packed, with the step that packed it.
 struct PackedEllipse {
   explicit PackedEllipse(const CaseParameters& p)
-      : shape(ellipse()), state(place_cell(p, make_channel(p), shape, report)),
+      : shape(test_cells::ellipse_shape()), state(place_cell(p, make_channel(p), shape, report)),
         step(p, make_channel(p), make_membrane_model(p, shape)) {
     step.pack(state, 50);
-  }
-  static rbc::membrane::ShapeFile ellipse() {
-    Eigen::Matrix2Xd r(2, 48);
-    for (int k = 0; k < 48; ++k) {
-      const double t = 2 * std::numbers::pi * k / 48;
-      r.col(k) = Eigen::Vector2d(3.8e-6 * std::cos(t), 1.3e-6 * std::sin(t));
-    }
-    return {r, rbc::membrane::turning_angles(r)};
   }
   rbc::membrane::ShapeFile shape;
   PlacementReport report;

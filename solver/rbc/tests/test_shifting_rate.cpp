@@ -1,0 +1,120 @@
+// Particle shifting as a rate per unit time (shifting_reference_dt_s) and the initial packing's own
+// strength (packing_shifting_beta): the scaled strength is what the step applies, bit for bit; the
+// packing no longer follows shifting_beta once its own strength is set; and the keys refuse values
+// that would leave their ranges at the largest step.
+#include "solver/common/error.hpp"
+#include "solver/rbc/case_reader.hpp"
+#include "solver/rbc/cell_placement.hpp"
+#include "solver/rbc/coupled_step.hpp"
+#include "solver/rbc/tests/ellipse_cell.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+using namespace rbc::coupled;
+using rbc::coupled::test_cells::ellipse_shape;
+
+namespace {
+constexpr double dt_s = 4e-5;
+
+CoupledState packed(const CaseParameters& p, PackingReport* report = nullptr) {
+  PlacementReport placement;
+  CoupledState s = place_cell(p, make_channel(p), ellipse_shape(), placement);
+  const PackingReport r = CoupledStep(p, make_channel(p), make_membrane_model(p, ellipse_shape())).pack(s, 40);
+  if (report) *report = r;
+  return s;
+}
+
+/// Positions after `steps` steps of dt_s under p, from the state the defaults pack.
+Eigen::Matrix2Xd run(const CaseParameters& p, int steps) {
+  CoupledState s = packed(CaseParameters{});
+  CoupledStep step(p, make_channel(p), make_membrane_model(p, ellipse_shape()));
+  for (int k = 0; k < steps; ++k) step.advance(s, dt_s);
+  return s.particles.position_m;
+}
+
+bool same_bits(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+std::string error_of(const std::vector<std::string>& overrides) {
+  try {
+    read_case_text("", "test.toml", overrides);
+  } catch (const rbc::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST(ShiftingRate, StrengthScalesWithTheStepOnlyWhenAReferenceStepIsSet) {
+  CaseParameters p;
+  const ShiftingStrength per_step = shifting_strength(p, 1e-5);
+  EXPECT_DOUBLE_EQ(per_step.beta, 0.1);
+  EXPECT_DOUBLE_EQ(per_step.cap_m, 0.05 * p.d0_m);
+  p.shifting_reference_dt_s = 4e-5;
+  const ShiftingStrength quarter = shifting_strength(p, 1e-5);
+  EXPECT_DOUBLE_EQ(quarter.beta, 0.025);
+  EXPECT_DOUBLE_EQ(quarter.cap_m, 0.0125 * p.d0_m);
+  const ShiftingStrength twice = shifting_strength(p, 8e-5);
+  EXPECT_DOUBLE_EQ(twice.beta, 0.2);
+  EXPECT_DOUBLE_EQ(twice.cap_m, 0.1 * p.d0_m);
+}
+
+TEST(ShiftingRate, AStepAtHalfTheReferenceShiftsAsHalfTheStrengthPerStep) {
+  // dt / reference = 0.5 exactly, and halving a double is exact: the two runs must agree bit for bit.
+  CaseParameters scaled;
+  scaled.shifting_reference_dt_s = 2 * dt_s;
+  CaseParameters halved;
+  halved.shifting_beta = 0.05;
+  halved.shifting_cap_over_d0 = 0.025;
+  const Eigen::Matrix2Xd a = run(scaled, 6);
+  EXPECT_TRUE(same_bits(a, run(halved, 6)));
+  // and the scaling did reach the step: the per-step strengths of the reference step differ
+  EXPECT_FALSE(same_bits(a, run(CaseParameters{}, 6)));
+}
+
+TEST(ShiftingRate, PackingUsesItsOwnStrengthOnceSet) {
+  CaseParameters off;
+  off.shifting_beta = 0.0;
+  PackingReport none;
+  const CoupledState unpacked = packed(off, &none);
+  EXPECT_EQ(none.iterations, 0) << "without packing_shifting_beta the packing follows shifting_beta = 0";
+  CaseParameters own = off;
+  own.packing_shifting_beta = 0.1;
+  PackingReport r;
+  const CoupledState s = packed(own, &r);
+  EXPECT_EQ(r.iterations, 40);
+  EXPECT_TRUE(same_bits(s.particles.position_m, packed(CaseParameters{}).particles.position_m))
+      << "packing at 0.1 must be the default packing whatever shifting_beta is";
+  EXPECT_FALSE(same_bits(s.particles.position_m, unpacked.particles.position_m));
+}
+
+TEST(ShiftingRate, KeysOutsideTheirRangeAtTheLargestStepRefused) {
+  // beta 0.6 at a reference of 2e-5 s is 1.2 at dt_max_s = 4e-5 s
+  const std::string beta = error_of({"shifting_reference_dt_s=2e-5", "shifting_beta=0.6"});
+  for (const char* f : {"'shifting_beta' = 0.6", "shifting_reference_dt_s", "dt_max_s", "1.2"})
+    EXPECT_NE(beta.find(f), std::string::npos) << f << " not in: " << beta;
+  const std::string cap = error_of({"shifting_reference_dt_s=1e-5", "shifting_cap_over_d0=0.2"});
+  EXPECT_NE(cap.find("0.8"), std::string::npos) << cap;
+  EXPECT_EQ(error_of({"shifting_reference_dt_s=4e-5", "courant=0.5", "dt_max_s=2e-5"}), "");
+  const std::string packing = error_of({"packing_iterations=0", "packing_shifting_beta=0.2"});
+  for (const char* f : {"'packing_shifting_beta' = 0.2", "packing_iterations = 0", "no effect"})
+    EXPECT_NE(packing.find(f), std::string::npos) << f << " not in: " << packing;
+}
+
+TEST(ShiftingRate, NewKeysEnterTheHashOnlyAwayFromTheirDefaults) {
+  // At their defaults they are out of it: HashOfTheArchivedRunsSolverIsThatOfTheirCheckpoints (test_rbc_case).
+
+  // Checkpoints written before these keys existed stay resumable under the defaults.
+  CaseParameters p;
+  const auto base = case_hash(p);
+  p.shifting_reference_dt_s = 4e-5;
+  EXPECT_NE(case_hash(p), base);
+  CaseParameters q;
+  q.packing_shifting_beta = 0.1;
+  EXPECT_NE(case_hash(q), base);
+}
