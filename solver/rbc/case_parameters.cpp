@@ -197,7 +197,9 @@ std::vector<KeyInfo> make_table() {
   t.push_back(real("collision_restitution", "1", &P::collision_restitution, 0.0, 1.0, false,
                    "fraction of the approach velocity kept in a collision"));
   t.push_back(real("shifting_beta", "1", &P::shifting_beta, 0.0, 1.0, false,
-                   "particle-shifting strength beta for fluid particles (0 = off)"));
+                   "particle-shifting strength beta for fluid particles (0 = off; the paper has no shifting). "
+                   "The tumbling period grows with it: alpha = 1, Ca_B = 0.5 tumbles with gammaT_LA 65, 77 and "
+                   "87-88 at 0, 0.05 and 0.1, while the oscillating cells move by 2-4 % (studies README, finding 22)"));
   t.push_back(real("shifting_cap_over_d0", "1", &P::shifting_cap_over_d0, 0.0, 0.5, false,
                    "largest shift per step / d0 (at shifting_reference_dt_s if that is set)"));
   t.push_back(real("shifting_reference_dt_s", "s", &P::shifting_reference_dt_s, 0.0, 1.0, false,
