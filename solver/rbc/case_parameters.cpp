@@ -206,7 +206,7 @@ std::vector<KeyInfo> make_table() {
                    "0: shifting_beta and shifting_cap_over_d0 act per step, so halving the step doubles the "
                    "shifting per unit time. > 0: they are the values at this step, and a step dt uses them times "
                    "dt/shifting_reference_dt_s, a shifting rate per unit time independent of the step (4e-5 s "
-                   "keeps the canonical Courant-1 run unchanged). The tumbling period follows that rate (studies "
+                   "keeps the canonical Courant-1 run unchanged to roundoff). The tumbling period follows that rate (studies "
                    "README, findings 21 and 22)"));
   t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // 0; added on 2026-12-22, after the archived runs' checkpoints
   t.push_back(KeyInfo{"shifting_sees_membrane", "-", KeyKind::boolean, &P::shifting_sees_membrane, 0, 0, false, {},
@@ -344,8 +344,8 @@ ShiftingStrength shifting_strength(const CaseParameters& p, double dt_s) {
   return {p.shifting_beta * scale, p.shifting_cap_over_d0 * p.d0_m * scale};
 }
 
-double packing_beta(const CaseParameters& p) {
-  return p.packing_shifting_beta > 0.0 ? p.packing_shifting_beta : p.shifting_beta;
+ShiftingStrength packing_shifting_strength(const CaseParameters& p) {
+  return {p.packing_shifting_beta > 0.0 ? p.packing_shifting_beta : p.shifting_beta, p.shifting_cap_over_d0 * p.d0_m};
 }
 
 double stretch_constant_N(const CaseParameters& p) { return p.kl_over_kb * bending_constant_N(p); }

@@ -141,8 +141,8 @@ struct ShiftingStrength {
 ShiftingStrength shifting_strength(const CaseParameters& p, double dt_s);
 
 /// Shifting strength of the initial packing sweeps (not time steps, so never scaled):
-/// packing_shifting_beta, or shifting_beta where that is 0.
-double packing_beta(const CaseParameters& p);
+/// packing_shifting_beta, or shifting_beta where that is 0, with the cap of shifting_cap_over_d0.
+ShiftingStrength packing_shifting_strength(const CaseParameters& p);
 
 /// Stretch constant k_L = (k_L/k_B) k_B [N].
 double stretch_constant_N(const CaseParameters& p);

@@ -660,7 +660,7 @@ std::string PackingReport::text() const {
 PackingReport CoupledStep::pack(CoupledState& s, long iterations) {
   require(!s.membrane.empty(), "initial packing needs a cell: it keeps each phase on its side of the membrane");
   PackingReport r;
-  const ShiftingStrength packing{packing_beta(p_), p_.shifting_cap_over_d0 * p_.d0_m};
+  const ShiftingStrength packing = packing_shifting_strength(p_);
   r.iterations = packing.beta > 0 ? iterations : 0; // the sweeps are shifting sweeps
   StepDiagnostics d;
   find_neighbours(s);

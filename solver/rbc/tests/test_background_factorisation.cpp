@@ -13,7 +13,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -22,6 +21,7 @@
 
 using namespace rbc::coupled;
 using rbc::coupled::test_cells::ellipse_shape;
+using rbc::coupled::test_cells::same_bits;
 
 namespace {
 CaseParameters background_case(long every) {
@@ -39,9 +39,6 @@ CoupledState packed_state(const CaseParameters& p) {
   return s;
 }
 
-bool same_bits(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-}
 } // namespace
 
 TEST(BackgroundFactorisation, StepUsesTheFactorsOfTheStatePredictedTwoStepsEarlier) {

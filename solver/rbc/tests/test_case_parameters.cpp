@@ -124,6 +124,19 @@ TEST(CaseParameters, KeysWithoutEffectRefused) {
   EXPECT_NO_THROW(read_case_text("alpha = 0.3\n", "t", {"theta0_uniform_rad=0.2", "natural_state=uniform", "alpha=1"}));
 }
 
+TEST(CaseParameters, ShiftingKeysOutsideTheirRangeAtTheLargestStepRefused) {
+  // beta 0.6 at a reference of 2e-5 s is 1.2 at dt_max_s = 4e-5 s
+  const std::string beta = error_of("", {"shifting_reference_dt_s=2e-5", "shifting_beta=0.6"});
+  for (const char* f : {"'shifting_beta' = 0.6", "shifting_reference_dt_s", "dt_max_s", "1.2"})
+    EXPECT_NE(beta.find(f), std::string::npos) << f << " not in: " << beta;
+  const std::string cap = error_of("", {"shifting_reference_dt_s=1e-5", "shifting_cap_over_d0=0.2"});
+  EXPECT_NE(cap.find("0.8"), std::string::npos) << cap;
+  EXPECT_EQ(error_of("", {"shifting_reference_dt_s=4e-5", "courant=0.5", "dt_max_s=2e-5"}), "");
+  const std::string packing = error_of("", {"packing_iterations=0", "packing_shifting_beta=0.2"});
+  for (const char* f : {"'packing_shifting_beta' = 0.2", "packing_iterations = 0", "no effect"})
+    EXPECT_NE(packing.find(f), std::string::npos) << f << " not in: " << packing;
+}
+
 TEST(CaseParameters, EffectiveCaseReadsBackIdentically) {
   const CaseParameters p = read_case_text("k_b_N = 2e-9\ntheta0_uniform_rad = 0.37\nnatural_state = \"uniform\"\n", "t");
   const CaseParameters q = read_case_text(effective_case_text(p), "effective");

@@ -1,8 +1,7 @@
 // Particle shifting as a rate per unit time (shifting_reference_dt_s) and the initial packing's own
 // strength (packing_shifting_beta): the scaled strength is what the step applies, bit for bit; the
-// packing no longer follows shifting_beta once its own strength is set; and the keys refuse values
-// that would leave their ranges at the largest step.
-#include "solver/common/error.hpp"
+// packing no longer follows shifting_beta once its own strength is set (the keys' refusals are in
+// test_case_parameters.cpp).
 #include "solver/rbc/case_reader.hpp"
 #include "solver/rbc/cell_placement.hpp"
 #include "solver/rbc/coupled_step.hpp"
@@ -10,11 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
-#include <string>
 
 using namespace rbc::coupled;
 using rbc::coupled::test_cells::ellipse_shape;
+using rbc::coupled::test_cells::same_bits;
 
 namespace {
 constexpr double dt_s = 4e-5;
@@ -35,19 +33,6 @@ Eigen::Matrix2Xd run(const CaseParameters& p, int steps) {
   return s.particles.position_m;
 }
 
-bool same_bits(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-}
-
-std::string error_of(const std::vector<std::string>& overrides) {
-  try {
-    read_case_text("", "test.toml", overrides);
-  } catch (const rbc::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 } // namespace
 
 TEST(ShiftingRate, StrengthScalesWithTheStepOnlyWhenAReferenceStepIsSet) {
@@ -91,19 +76,6 @@ TEST(ShiftingRate, PackingUsesItsOwnStrengthOnceSet) {
   EXPECT_TRUE(same_bits(s.particles.position_m, packed(CaseParameters{}).particles.position_m))
       << "packing at 0.1 must be the default packing whatever shifting_beta is";
   EXPECT_FALSE(same_bits(s.particles.position_m, unpacked.particles.position_m));
-}
-
-TEST(ShiftingRate, KeysOutsideTheirRangeAtTheLargestStepRefused) {
-  // beta 0.6 at a reference of 2e-5 s is 1.2 at dt_max_s = 4e-5 s
-  const std::string beta = error_of({"shifting_reference_dt_s=2e-5", "shifting_beta=0.6"});
-  for (const char* f : {"'shifting_beta' = 0.6", "shifting_reference_dt_s", "dt_max_s", "1.2"})
-    EXPECT_NE(beta.find(f), std::string::npos) << f << " not in: " << beta;
-  const std::string cap = error_of({"shifting_reference_dt_s=1e-5", "shifting_cap_over_d0=0.2"});
-  EXPECT_NE(cap.find("0.8"), std::string::npos) << cap;
-  EXPECT_EQ(error_of({"shifting_reference_dt_s=4e-5", "courant=0.5", "dt_max_s=2e-5"}), "");
-  const std::string packing = error_of({"packing_iterations=0", "packing_shifting_beta=0.2"});
-  for (const char* f : {"'packing_shifting_beta' = 0.2", "packing_iterations = 0", "no effect"})
-    EXPECT_NE(packing.find(f), std::string::npos) << f << " not in: " << packing;
 }
 
 TEST(ShiftingRate, NewKeysEnterTheHashOnlyAwayFromTheirDefaults) {
