@@ -113,7 +113,8 @@ def set_value_text(v):
 
 def run_settings(manifest, tier, case_id, extra=None):
     """The --set overrides that run case_id in tier (see the resolution rule above)."""
-    keys = dict(load_case_toml(manifest, case_id))
+    case_file = load_case_toml(manifest, case_id)
+    keys = dict(case_file)
     keys.update(extra or {})
     ref = manifest["reference_resolution"]
     tier_case = manifest["cases"][case_id].get(tier, {})
@@ -130,6 +131,13 @@ def run_settings(manifest, tier, case_id, extra=None):
     sets["dt_max_s"] = float(keys.get("dt_max_s", 4e-5)) * d0 / d0_case
     if "end_gamma_t" in tier_case and "end_gamma_t" not in (extra or {}):  # an explicit --set wins
         sets["end_gamma_t"] = tier_case["end_gamma_t"]
+    # The tier's model settings (manifest "set", e.g. no particle shifting in the full tier) go to
+    # every run of it; a case file that sets one of them would be silently overridden, so it is refused.
+    for k, v in manifest["tiers"][tier].get("set", {}).items():
+        if k in case_file:
+            raise ValueError("case %s sets '%s', which tier %s sets for all its runs (manifest 'set')" % (case_id, k, tier))
+        if k not in (extra or {}):  # an explicit --set wins
+            sets[k] = v
     for k, v in (extra or {}).items():
         if k not in sets:
             sets[k] = v

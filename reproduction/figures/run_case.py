@@ -68,7 +68,10 @@ def main():
         extra = rc.parse_sets(a.set)
     except ValueError as e:
         p.error(str(e))
-    sets, particles, physical = rc.run_settings(m, a.tier, a.case, extra)
+    try:
+        sets, particles, physical = rc.run_settings(m, a.tier, a.case, extra)
+    except ValueError as e:
+        sys.exit("run_case.py: %s" % e)
     shape = rc.shape_path(a.root, a.tier, particles)
     if not os.path.exists(shape):
         sys.exit("run_case.py: shape file %s missing (run rbc-shape --n %d first)" % (shape, particles))

@@ -108,6 +108,19 @@ class RunSettings(unittest.TestCase):
         self.assertEqual(rc.run_settings(m, "full", "alpha1_ca0.5")[0]["end_gamma_t"], 300)
         self.assertEqual(rc.run_settings(m, "full", "alpha1_ca0.5", {"end_gamma_t": 2.0})[0]["end_gamma_t"], 2.0)
 
+    def test_the_tiers_model_settings_go_to_every_run_unless_set_explicitly(self):
+        m = rc.load_manifest()
+        self.assertEqual(m["tiers"]["full"]["set"], {"shifting_beta": 0, "packing_shifting_beta": 0.1})
+        for case in ("alpha1_ca0.5", "uniform_theta0_0_ca5", "particles_x4_ca1"):
+            sets = rc.run_settings(m, "full", case)[0]
+            self.assertEqual((sets["shifting_beta"], sets["packing_shifting_beta"]), (0, 0.1))
+        self.assertEqual(rc.run_settings(m, "full", "alpha1_ca0.5", {"shifting_beta": 0.1})[0]["shifting_beta"], 0.1)
+        self.assertNotIn("shifting_beta", rc.run_settings(m, "quick", "alpha1_ca0.5")[0])
+        # A case file that sets a key the tier sets would be overridden without a word: refused.
+        m["tiers"]["full"]["set"] = {"alpha": 2.0}
+        with self.assertRaisesRegex(ValueError, "alpha1_ca0.5 sets 'alpha'"):
+            rc.run_settings(m, "full", "alpha1_ca0.5")
+
     def test_a_tiers_own_spacing_replaces_the_scaled_one_and_rescales_the_springs(self):
         m = rc.load_manifest()
         # Fig. 8's x1.8 in the quick tier: 2 x 0.2985 um does not fit the 20 um channel a whole
