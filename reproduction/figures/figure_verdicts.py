@@ -59,13 +59,41 @@ class Figure:
         self.figdoc = rc.read_json(os.path.join(rc.DATA_REF, "figures.json"))
 
     def summary(self, case):
+        """(summary.json, repro_case.json) of the case's run; no summary for a run made with settings other
+        than the tier's (rc.settings_mismatch), which is judged as not run (self.missing says why)."""
         d = rc.run_dir(self.root, self.tier, case)
-        return rc.read_json(os.path.join(d, "summary.json")), rc.read_json(os.path.join(d, "repro_case.json"))
+        s, meta = rc.read_json(os.path.join(d, "summary.json")), rc.read_json(os.path.join(d, "repro_case.json"))
+        return (None, meta) if self.stale(case) else (s, meta)
+
+    def stale(self, case):
+        """Why the case's run is not one of this tier (made with other settings, rc.settings_mismatch),
+        or None: also for a case without a run, or with a run that has no repro_case.json."""
+        meta = rc.read_json(os.path.join(rc.run_dir(self.root, self.tier, case), "repro_case.json"))
+        why = None if meta is None else rc.settings_mismatch(self.manifest, self.tier, case, meta)
+        return None if why is None else "stale run of %s, not judged: %s" % (case, why)
+
+    def missing(self, case):
+        """Why the case has no summary to judge."""
+        return self.stale(case) or "no summary.json for %s (run or analysis missing)" % case
+
+    def bisection(self, path):
+        """A Fig. 5 bisection result and None, or None and why it cannot be judged (missing, or one of its
+        runs made with settings other than the tier's)."""
+        b = rc.read_json(path)
+        if b is None:
+            return None, "no bisection result %s" % os.path.basename(path)
+        for run in b.get("runs", []):
+            meta = rc.read_json(os.path.join(run["run_dir"], "repro_case.json"))
+            why = None if meta is None else rc.bisection_run_mismatch(self.manifest, self.tier, run["run_dir"])
+            if why is not None:
+                return None, "stale bisection at Ca_B = %g, not judged: run %s %s" % (
+                    b.get("ca_b"), os.path.basename(run["run_dir"]), why)
+        return b, None
 
     def quantity(self, case, name):
         s, _ = self.summary(case)
         if s is None:
-            return None, "no summary.json for %s (run or analysis missing)" % case
+            return None, self.missing(case)
         v = dig(s, name)
         if v is None:
             return None, "%s: %s is null (motion %s: %s)" % (case, name, s.get("motion"), s.get("reason", ""))
@@ -148,9 +176,9 @@ class Figure:
             return dict(r, status="pass" if a17 - t <= float(ref["value"]) <= a133 + t else "fail",
                         detail="alpha on the F*=1.17 / 1.33 lines at Ca_B = %g" % chk["ca_b"])
         if kind == "bisection":
-            b = rc.read_json(os.path.join(self.out, "bisection_ca%g.json" % chk["ca_b"]))
+            b, why = self.bisection(os.path.join(self.out, "bisection_ca%g.json" % chk["ca_b"]))
             if b is None or b.get("alpha_transition") is None:
-                return dict(r, status="fail", paper=ref["value"], ours=None, detail=(b or {}).get("reason", "no bisection result"))
+                return dict(r, status="fail", paper=ref["value"], ours=None, detail=why or b.get("reason", "no transition"))
             t = tol_of(tolerance, ref["value"]) + b["bracket_half_width"]
             v = b["alpha_transition"]
             return dict(r, paper=ref["value"], ours=v, allowed=[ref["value"] - t, ref["value"] + t],
@@ -158,7 +186,7 @@ class Figure:
         if kind == "bisection_trend":
             pts = []
             for path in glob.glob(os.path.join(self.out, "bisection_ca*.json")):
-                b = rc.read_json(path)
+                b, _ = self.bisection(path)
                 if b and b.get("alpha_transition") is not None:
                     pts.append((b["ca_b"], b["alpha_transition"]))
             pts.sort()
@@ -173,7 +201,7 @@ class Figure:
             for c in chk["cases"]:
                 s, meta = self.summary(c)
                 if s is None:
-                    return dict(r, status="fail", paper=ref.get("text"), ours=None, detail="no summary for %s" % c)
+                    return dict(r, status="fail", paper=ref.get("text"), ours=None, detail=self.missing(c))
                 if chk["among"] == "any" or s.get("motion") == chk["among"]:
                     pts.append((meta["physical"]["Ca_B"], [dig(s, q) for q in [chk["quantity"]] + chk.get("also", [])]))
             pts.sort()
@@ -201,9 +229,15 @@ class Figure:
         oscillation) or the start of an alternation that a longer run would show. A run without a
         census fails the check: nothing is assumed about it."""
         dirs = [rc.run_dir(self.root, self.tier, c) for c in chk["cases"]]
+        stale = [self.stale(c) for c in chk["cases"] if self.stale(c)]
         if chk.get("bisection_runs"):
             for path in sorted(glob.glob(os.path.join(rc.figure_dir(self.root, self.tier, "fig5"), "bisection_ca*.json"))):
-                dirs += [run["run_dir"] for run in (rc.read_json(path) or {}).get("runs", [])]
+                b, why = self.bisection(path)
+                if why is not None:
+                    stale.append(why)
+                dirs += [run["run_dir"] for run in (b or {}).get("runs", [])]
+        if stale:
+            return dict(r, status="fail", paper=ref.get("text"), ours=None, detail="; ".join(stale))
         missing, alternating, one_switch, undetermined = [], [], [], []
         for d in dirs:
             census = rc.read_json(os.path.join(d, "motion_segments.json"))
@@ -251,7 +285,9 @@ class Figure:
                       "Phi_OA_over_pi", "T_LA_over_T_Mem", "cycles_Mem", "membrane_sense"]:
                 row[k] = s.get(k)
             row["Phi_LA_over_pi_paper_frame"] = dig(s, "paper_frame.Phi_LA_over_pi")
-            census = rc.read_json(os.path.join(rc.run_dir(self.root, self.tier, c), "motion_segments.json")) or {}
+            if self.stale(c):
+                row["motion"] = "stale: other settings than the tier's"
+            census = (rc.read_json(os.path.join(rc.run_dir(self.root, self.tier, c), "motion_segments.json")) or {}) if s else {}
             row["modes_per_half_cycle"] = census.get("modes") if census.get("determined") else None
             rows.append(row)
         return rows

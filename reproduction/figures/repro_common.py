@@ -151,6 +151,31 @@ def run_settings(manifest, tier, case_id, extra=None):
                              "d0_m": d0, "membrane_particles": particles, "scale_l0": scale}
 
 
+def settings_mismatch(manifest, tier, case_id, meta, extra=None):
+    """Why a finished run (its repro_case.json, `meta`) is not a run of case_id in this tier as the
+    manifest defines it now, or None if it is. Its --set list must equal run_settings' (with `extra`,
+    as for a Fig. 5 bisection run): a run made before the tier's settings changed (say, its model
+    settings) is a run of another tier, however it was carried here."""
+    want = run_settings(manifest, tier, case_id, extra)[0]
+    have = (meta or {}).get("set", {})
+    diffs = ["%s = %s, the tier's %s" % (k, have.get(k, "unset (rbc-run's default)"), want.get(k, "unset"))
+             for k in sorted(set(have) | set(want)) if have.get(k) != want.get(k)]
+    return ("made with other settings than the tier's (%s)" % "; ".join(diffs)) if diffs else None
+
+
+def bisection_run_mismatch(manifest, tier, run_dir):
+    """settings_mismatch for one run of a Fig. 5 bisection (bisect_transition.py's settings), or the
+    reason it cannot be judged."""
+    meta = read_json(os.path.join(run_dir, "repro_case.json"))
+    if meta is None:
+        return "no repro_case.json in %s" % run_dir
+    spec = manifest["figures"]["fig5"]["bisection"]
+    base_id = spec["base_case"][:-5].replace("/", "_")
+    extra = {"ca_b": meta.get("physical", {}).get("Ca_B"), "alpha": meta.get("physical", {}).get("alpha"),
+             "end_gamma_t": spec["end_gamma_t"]}
+    return settings_mismatch(manifest, tier, base_id, meta, extra)
+
+
 def read_json(path):
     try:
         with open(path) as f:

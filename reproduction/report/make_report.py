@@ -112,7 +112,7 @@ MODES_LEGEND = ("*modes*: rbc-analyze's mode census (`motion_segments.json`), on
                 "m in between (reproduction/analysis/CLASSIFICATION.md, 'Mode census').")
 
 
-def bisection_section(a, fdir):
+def bisection_section(a, m, fdir):
     """Fig. 5 side by side: per bisected Ca_B the alpha on our F*_Max lines, every run with its class
     and modes, our transition alpha and the paper's where it gives one."""
     refs = load_references()
@@ -130,6 +130,12 @@ def bisection_section(a, fdir):
         paper = refs.get("motion.transition.alpha_at_Ca_B_%g" % b.get("ca_b", float("nan")), {}).get("value")
         transition = ("%.4g ± %.2g" % (b["alpha_transition"], b["bracket_half_width"])
                       if b.get("alpha_transition") is not None else "— (%s)" % b.get("reason", "bisection not finished"))
+        stale = [os.path.basename(r["run_dir"]) for r in b.get("runs", [])
+                 if rc.read_json(os.path.join(r["run_dir"], "repro_case.json")) is not None
+                 and rc.bisection_run_mismatch(m, a.tier, r["run_dir"])]
+        if stale:
+            transition = "stale, not judged: %s (runs %s made with settings other than the tier's)" % (
+                transition, ", ".join(stale))
         rows.append("| %s | %s | %s | %s | %s |" % (fmt(b.get("ca_b")), fmt(b.get("alpha_lines")), "; ".join(runs),
                                                    transition, fmt(paper)))
     if not rows:
@@ -166,7 +172,9 @@ def progress_of(run):
             except ValueError:
                 continue
             break
-    end = (record.get("set") or {}).get("end_gamma_t", "?")
+    end = (record.get("set") or {}).get("end_gamma_t")
+    if end is None and record.get("case") in rc.load_manifest()["cases"]:  # the case file's own end
+        end = rc.load_case_toml(rc.load_manifest(), record["case"]).get("end_gamma_t", "?")
     written = datetime.datetime.fromtimestamp(os.path.getmtime(checkpoint), datetime.timezone.utc)
     return "gamma_t %s of %s (checkpoint of %s UTC)" % (gamma_t, end, written.strftime("%Y-%m-%d %H:%M"))
 
@@ -195,9 +203,17 @@ def main():
         L.append("**Note:** " + a.note)
         L.append("")
     runs = [c for f in m["figures"].values() for c in f["runs"].get(a.tier, [])]
-    done = sorted({c for c in runs if os.path.exists(os.path.join(rc.run_dir(a.root, a.tier, c), "summary.json"))})
+    with_summary = sorted({c for c in runs if os.path.exists(os.path.join(rc.run_dir(a.root, a.tier, c), "summary.json"))})
+    stale = [c for c in with_summary if rc.settings_mismatch(
+        m, a.tier, c, rc.read_json(os.path.join(rc.run_dir(a.root, a.tier, c), "repro_case.json")) or {})]
+    done = [c for c in with_summary if c not in stale]
     L.append("Runs with a summary: %d of the tier's %d cases%s." % (len(done), len(set(runs)), (" (" + ", ".join(done) + ")") if done else ""))
     L.append("")
+    if stale:
+        L.append("Stale, not judged (their verdicts fail as not run): %d runs made with settings other than the tier's "
+                 "(`repro_common.settings_mismatch`, e.g. before the tier's model settings changed): %s."
+                 % (len(stale), ", ".join(stale)))
+        L.append("")
     going = [(c, progress_of(rc.run_dir(a.root, a.tier, c))) for c in sorted(set(runs) - set(done))]
     going = ["%s at %s" % (c, g) for c, g in going if g]
     if going:
@@ -262,7 +278,7 @@ def main():
             body.append(MODES_LEGEND)
             body.append("")
         if fig == "fig5":
-            body.extend(bisection_section(a, fdir))
+            body.extend(bisection_section(a, m, fdir))
         body.append("Verdicts, paper vs ours:")
         body.append("")
         body.append("| verdict | check | reference (data_ref) | paper | ours | allowed | note |")

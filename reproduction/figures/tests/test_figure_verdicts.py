@@ -3,7 +3,8 @@
 every run has a census and none alternates (two or more switches between T and B); it names the
 runs that do, lists those with a single switch, and fails on a run without a census. And the trend
 check on hand-written summaries: strict monotony in the stated direction over the cases of the
-stated class, a null quantity failing it."""
+stated class, a null quantity failing it. A run or bisection made with settings other than the
+tier's (repro_common.settings_mismatch) is not judged."""
 import os
 import sys
 import tempfile
@@ -65,6 +66,24 @@ class NoIntermittency(unittest.TestCase):
         self.assertEqual(v["status"], "pass", v)
         self.assertIn("one switch in 2 (alpha1_ca0.7: TBBBB; ca1_alpha1.2: TTmTB)", v["detail"])
 
+    def test_a_stale_run_or_bisection_fails_the_check(self):
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca1"), "BBBB")
+        self.census(rc.run_dir(self.root, "full", "alpha1_ca0.7"), "TTTT")
+        self.census(self.bisection_run, "TmTT")
+        self.assertEqual(self.judge()["status"], "pass")
+        sets = rc.run_settings(rc.load_manifest(), "full", "alpha1_ca1",
+                               {"ca_b": 1.0, "alpha": 1.2, "end_gamma_t": 300})[0]
+        meta = {"physical": {"Ca_B": 1.0, "alpha": 1.2}, "set": dict(sets, shifting_beta=0.1)}
+        rc.write_json_atomically(os.path.join(self.bisection_run, "repro_case.json"), meta)
+        v = self.judge()
+        self.assertEqual(v["status"], "fail", v)
+        self.assertIn("stale bisection at Ca_B = 1, not judged: run ca1_alpha1.2", v["detail"])
+        bisection, why = self.fig.bisection(os.path.join(rc.figure_dir(self.root, "full", "fig5"), "bisection_ca1.json"))
+        self.assertIsNone(bisection)
+        meta["set"] = sets  # the tier's settings: judged again
+        rc.write_json_atomically(os.path.join(self.bisection_run, "repro_case.json"), meta)
+        self.assertEqual(self.judge()["status"], "pass")
+
     def test_a_missing_census_fails_and_an_undetermined_one_is_listed(self):
         self.census(rc.run_dir(self.root, "full", "alpha1_ca1"), "T", determined=False)
         self.census(self.bisection_run, "BBBB")
@@ -93,7 +112,8 @@ class Trend(unittest.TestCase):
         os.makedirs(d, exist_ok=True)
         rc.write_json_atomically(os.path.join(d, "summary.json"), {
             "motion": motion, "taylor_deformation": None if deformation_range is None else {"range": deformation_range}})
-        rc.write_json_atomically(os.path.join(d, "repro_case.json"), {"physical": {"Ca_B": ca_b}})
+        rc.write_json_atomically(os.path.join(d, "repro_case.json"), {
+            "physical": {"Ca_B": ca_b}, "set": rc.run_settings(rc.load_manifest(), "full", case)[0]})
 
     def judge(self, **change):
         return self.fig.judge(dict(TREND, **change))
@@ -122,6 +142,24 @@ class Trend(unittest.TestCase):
         v = self.judge()
         self.assertEqual(v["status"], "fail", v)
         self.assertIn("null", v["detail"])
+
+    def test_a_run_made_with_other_settings_than_the_tiers_is_not_judged(self):
+        for case, ca_b, d in (("alpha1_ca0.05", 0.05, 0.01), ("alpha1_ca0.5", 0.5, 0.05), ("alpha1_ca0.95", 0.95, 0.09)):
+            self.run_with(case, ca_b, "tumbling", d)
+        self.assertEqual(self.judge(cases=TREND["cases"][:3])["status"], "pass")
+        # The same run as the tier made it before its model settings changed (no shifting_beta in its --set list).
+        meta_path = os.path.join(rc.run_dir(self.root, "full", "alpha1_ca0.5"), "repro_case.json")
+        meta = rc.read_json(meta_path)
+        del meta["set"]["shifting_beta"]
+        rc.write_json_atomically(meta_path, meta)
+        v = self.judge(cases=TREND["cases"][:3])
+        self.assertEqual(v["status"], "fail", v)
+        self.assertIn("stale run of alpha1_ca0.5, not judged", v["detail"])
+        self.assertIn("shifting_beta = unset (rbc-run's default), the tier's 0", v["detail"])
+        self.assertEqual(self.fig.summary("alpha1_ca0.5")[0], None)
+        row = [r for r in Figure(self.root, "full", "fig4").table() if r["case"] == "alpha1_ca0.5"][0]
+        self.assertEqual(row["motion"], "stale: other settings than the tier's")
+        self.assertIsNone(row["gammaT_Mem"])
 
 
 if __name__ == "__main__":

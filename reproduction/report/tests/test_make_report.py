@@ -59,6 +59,9 @@ class Progress(unittest.TestCase):
             with open(os.path.join(run, "repro_case.partial.json"), "w") as f:
                 f.write('{"set": {"end_gamma_t": 300}}')
             self.assertRegex(make_report.progress_of(run), r"^gamma_t 201.2 of 300 \(checkpoint of 20")
+            with open(os.path.join(run, "repro_case.partial.json"), "w") as f:  # the end from the case file
+                f.write('{"case": "uniform_theta0_0_ca0.5", "set": {"d0_m": 4e-07}}')
+            self.assertRegex(make_report.progress_of(run), r"^gamma_t 201.2 of 200.0 \(checkpoint of 20")
 
 
 if __name__ == "__main__":
