@@ -115,7 +115,7 @@ class RunSettings(unittest.TestCase):
             sets = rc.run_settings(m, "full", case)[0]
             self.assertEqual((sets["shifting_beta"], sets["packing_shifting_beta"]), (0, 0.1))
         self.assertEqual(rc.run_settings(m, "full", "alpha1_ca0.5", {"shifting_beta": 0.1})[0]["shifting_beta"], 0.1)
-        self.assertNotIn("shifting_beta", rc.run_settings(m, "quick", "alpha1_ca0.5")[0])
+        self.assertEqual(rc.run_settings(m, "quick", "alpha1_ca0.5")[0]["shifting_beta"], 0)
         # A case file that sets a key the tier sets would be overridden without a word: refused.
         m["tiers"]["full"]["set"] = {"alpha": 2.0}
         with self.assertRaisesRegex(ValueError, "alpha1_ca0.5 sets 'alpha'"):
