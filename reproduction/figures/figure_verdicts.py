@@ -229,7 +229,7 @@ class Figure:
         oscillation) or the start of an alternation that a longer run would show. A run without a
         census fails the check: nothing is assumed about it."""
         dirs = [rc.run_dir(self.root, self.tier, c) for c in chk["cases"]]
-        stale = [self.stale(c) for c in chk["cases"] if self.stale(c)]
+        stale = [why for why in map(self.stale, chk["cases"]) if why]
         if chk.get("bisection_runs"):
             for path in sorted(glob.glob(os.path.join(rc.figure_dir(self.root, self.tier, "fig5"), "bisection_ca*.json"))):
                 b, why = self.bisection(path)
