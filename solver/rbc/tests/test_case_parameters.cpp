@@ -152,9 +152,10 @@ TEST(CaseParameters, EffectiveCaseReadsBackIdentically) {
 }
 
 TEST(CaseParameters, HashOfTheArchivedRunsSolverIsThatOfTheirCheckpoints) {
-  // Every checkpoint of the archived full tier (reproduction/report/full/runs and, for a run in
-  // progress, runs_in_progress) was written under this hash: the defaults of before 2026-12-22 with
-  // the block preconditioner of then (METIS ordering, no deflation). A key added to the hash, or a
+  // Every checkpoint of the archived full tier made before session 27 (reproduction/report/full/runs
+  // and, for a run in progress, runs_in_progress) was written under this hash: the defaults of before
+  // 2026-12-22 with the block preconditioner of then (METIS ordering, no deflation). Since session 27
+  // the tiers' runs also set shifting_beta = 0 and packing_shifting_beta = 0.1, which are hashed. A key added to the hash, or a
   // changed default, changes it and makes those checkpoints unresumable: change it only on purpose.
   CaseParameters archived;
   archived.deflate_uniform_pressure = false;
