@@ -83,8 +83,7 @@ class Figure:
         if b is None:
             return None, "no bisection result %s" % os.path.basename(path)
         for run in b.get("runs", []):
-            meta = rc.read_json(os.path.join(run["run_dir"], "repro_case.json"))
-            why = None if meta is None else rc.bisection_run_mismatch(self.manifest, self.tier, run["run_dir"])
+            why = rc.bisection_run_mismatch(self.manifest, self.tier, run["run_dir"])
             if why is not None:
                 return None, "stale bisection at Ca_B = %g, not judged: run %s %s" % (
                     b.get("ca_b"), os.path.basename(run["run_dir"]), why)

@@ -164,11 +164,11 @@ def settings_mismatch(manifest, tier, case_id, meta, extra=None):
 
 
 def bisection_run_mismatch(manifest, tier, run_dir):
-    """settings_mismatch for one run of a Fig. 5 bisection (bisect_transition.py's settings), or the
-    reason it cannot be judged."""
+    """settings_mismatch for one run of a Fig. 5 bisection (bisect_transition.py's settings); None also
+    for a run without repro_case.json, which nothing shows to be stale (its census is judged as it is)."""
     meta = read_json(os.path.join(run_dir, "repro_case.json"))
     if meta is None:
-        return "no repro_case.json in %s" % run_dir
+        return None
     spec = manifest["figures"]["fig5"]["bisection"]
     base_id = spec["base_case"][:-5].replace("/", "_")
     extra = {"ca_b": meta.get("physical", {}).get("Ca_B"), "alpha": meta.get("physical", {}).get("alpha"),

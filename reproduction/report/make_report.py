@@ -130,9 +130,7 @@ def bisection_section(a, m, fdir):
         paper = refs.get("motion.transition.alpha_at_Ca_B_%g" % b.get("ca_b", float("nan")), {}).get("value")
         transition = ("%.4g ± %.2g" % (b["alpha_transition"], b["bracket_half_width"])
                       if b.get("alpha_transition") is not None else "— (%s)" % b.get("reason", "bisection not finished"))
-        stale = [os.path.basename(r["run_dir"]) for r in b.get("runs", [])
-                 if rc.read_json(os.path.join(r["run_dir"], "repro_case.json")) is not None
-                 and rc.bisection_run_mismatch(m, a.tier, r["run_dir"])]
+        stale = [os.path.basename(r["run_dir"]) for r in b.get("runs", []) if rc.bisection_run_mismatch(m, a.tier, r["run_dir"])]
         if stale:
             transition = "stale, not judged: %s (runs %s made with settings other than the tier's)" % (
                 transition, ", ".join(stale))
