@@ -68,8 +68,7 @@ class Figure:
     def stale(self, case):
         """Why the case's run is not one of this tier (made with other settings, rc.settings_mismatch),
         or None: also for a case without a run, or with a run that has no repro_case.json."""
-        meta = rc.read_json(os.path.join(rc.run_dir(self.root, self.tier, case), "repro_case.json"))
-        why = None if meta is None else rc.settings_mismatch(self.manifest, self.tier, case, meta)
+        why = rc.case_run_mismatch(self.manifest, self.tier, case, rc.run_dir(self.root, self.tier, case))
         return None if why is None else "stale run of %s, not judged: %s" % (case, why)
 
     def missing(self, case):

@@ -163,6 +163,13 @@ def settings_mismatch(manifest, tier, case_id, meta, extra=None):
     return ("made with other settings than the tier's (%s)" % "; ".join(diffs)) if diffs else None
 
 
+def case_run_mismatch(manifest, tier, case_id, run_dir):
+    """settings_mismatch for the case's run in run_dir; None also for a run without repro_case.json,
+    which nothing shows to be stale."""
+    meta = read_json(os.path.join(run_dir, "repro_case.json"))
+    return None if meta is None else settings_mismatch(manifest, tier, case_id, meta)
+
+
 def bisection_run_mismatch(manifest, tier, run_dir):
     """settings_mismatch for one run of a Fig. 5 bisection (bisect_transition.py's settings); None also
     for a run without repro_case.json, which nothing shows to be stale (its census is judged as it is)."""

@@ -202,8 +202,7 @@ def main():
         L.append("")
     runs = [c for f in m["figures"].values() for c in f["runs"].get(a.tier, [])]
     with_summary = sorted({c for c in runs if os.path.exists(os.path.join(rc.run_dir(a.root, a.tier, c), "summary.json"))})
-    stale = [c for c in with_summary if rc.settings_mismatch(
-        m, a.tier, c, rc.read_json(os.path.join(rc.run_dir(a.root, a.tier, c), "repro_case.json")) or {})]
+    stale = [c for c in with_summary if rc.case_run_mismatch(m, a.tier, c, rc.run_dir(a.root, a.tier, c))]
     done = [c for c in with_summary if c not in stale]
     L.append("Runs with a summary: %d of the tier's %d cases%s." % (len(done), len(set(runs)), (" (" + ", ".join(done) + ")") if done else ""))
     L.append("")
