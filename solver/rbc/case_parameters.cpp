@@ -90,9 +90,11 @@ std::vector<KeyInfo> make_table() {
   t.push_back(real("packing_shifting_beta", "1", &P::packing_shifting_beta, 0.0, 1.0, false,
                    "shifting strength beta of the initial packing sweeps, 0 = that of shifting_beta (the only "
                    "choice before this key: a run with another shifting_beta then also starts from another "
-                   "packing; set it to compare shifting rates from one initial state)", true,
-                   "0 (= shifting_beta)"));
-  t.back().unhashed_value = format_value(t.back(), CaseParameters{}, 17); // 0; added on 2026-12-22, after the archived runs' checkpoints
+                   "packing; set it to compare shifting rates from one initial state). The default 0.1 with "
+                   "shifting_beta = 0 packs as the runs made before 2026-12-23 did, with shifting_beta = 0.1"));
+  // added on 2026-12-22, after the archived runs' checkpoints: at its value of then (0) it stays out of
+  // the hash; the default became 0.1 on 2026-12-23, so a default run hashes it
+  t.back().unhashed_value = "0";
   t.push_back(real("courant", "1", &P::courant, 0.0, 2.0, true,
                    "time step = courant*d0/max(u0, max speed), at most dt_max_s"));
   t.push_back(real("dt_max_s", "s", &P::dt_max_s, 0.0, 1.0, true,
@@ -197,8 +199,8 @@ std::vector<KeyInfo> make_table() {
   t.push_back(real("collision_restitution", "1", &P::collision_restitution, 0.0, 1.0, false,
                    "fraction of the approach velocity kept in a collision"));
   t.push_back(real("shifting_beta", "1", &P::shifting_beta, 0.0, 1.0, false,
-                   "particle-shifting strength beta for fluid particles (0 = off; the paper has no shifting). "
-                   "The tumbling period grows with it: alpha = 1, Ca_B = 0.5 tumbles with gammaT_LA 65, 77 and "
+                   "particle-shifting strength beta for fluid particles during the run (0 = off, the default: the "
+                   "paper has no shifting; 0.1 was the default before 2026-12-23). The tumbling period grows with it: alpha = 1, Ca_B = 0.5 tumbles with gammaT_LA 65, 77 and "
                    "87-88 at 0, 0.05 and 0.1, while the oscillating cells move by 2-4 % (studies README, finding 22)"));
   t.push_back(real("shifting_cap_over_d0", "1", &P::shifting_cap_over_d0, 0.0, 0.5, false,
                    "largest shift per step / d0 (at shifting_reference_dt_s if that is set)"));

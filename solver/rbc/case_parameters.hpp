@@ -36,7 +36,7 @@ struct CaseParameters {
   double safe_distance_over_d0 = 0.8;     ///< plasma lattice sites nearer the membrane stay empty
   double inner_min_distance_over_d0 = 0.5; ///< inner sites nearer the membrane are never used
   long packing_iterations = 300;          ///< initial particle packing sweeps (0 = off)
-  double packing_shifting_beta = 0.0;     ///< shifting strength of those sweeps; 0 = shifting_beta
+  double packing_shifting_beta = 0.1;     ///< shifting strength of those sweeps; 0 = shifting_beta
   double courant = 1.0;
   double dt_max_s = 4.0e-5;             ///< upper bound of the time step (walls at rest)
   // Coupled solve (see coupled_step.hpp)
@@ -56,7 +56,7 @@ struct CaseParameters {
   double density_source_gamma = 0.02;
   double collision_distance_over_d0 = 0.8;
   double collision_restitution = 0.2;
-  double shifting_beta = 0.1;
+  double shifting_beta = 0.0; ///< off, as in the paper; the tiers' model since session 27 (finding 22)
   double shifting_cap_over_d0 = 0.05;
   double shifting_reference_dt_s = 0.0; ///< > 0: beta and cap hold at this step, scaled by dt/it
   bool shifting_sees_membrane = true;

@@ -155,9 +155,12 @@ TEST(CaseParameters, HashOfTheArchivedRunsSolverIsThatOfTheirCheckpoints) {
   // Every checkpoint of the archived full tier made before session 27 (reproduction/report/full/runs
   // and, for a run in progress, runs_in_progress) was written under this hash: the defaults of before
   // 2026-12-22 with the block preconditioner of then (METIS ordering, no deflation). Since session 27
-  // the tiers' runs also set shifting_beta = 0 and packing_shifting_beta = 0.1, which are hashed. A key added to the hash, or a
+  // the tiers' runs also set shifting_beta = 0 and packing_shifting_beta = 0.1, which are hashed; since 2026-12-23 those
+  // are the defaults, and the runs of before had shifting_beta = 0.1. A key added to the hash, or a
   // changed default, changes it and makes those checkpoints unresumable: change it only on purpose.
   CaseParameters archived;
+  archived.shifting_beta = 0.1;
+  archived.packing_shifting_beta = 0.0;
   archived.deflate_uniform_pressure = false;
   archived.block_factor_ordering = "metis";
   archived.coupled_gmres = "left_preconditioned";
@@ -169,12 +172,24 @@ TEST(CaseParameters, HashOfTheArchivedRunsSolverIsThatOfTheirCheckpoints) {
   // the second hash.
   CaseParameters session23;
   session23.coupled_gmres = "left_preconditioned";
+  session23.shifting_beta = 0.1;
+  session23.packing_shifting_beta = 0.0;
   EXPECT_EQ(case_hash(session23), 10324451060965409956u) << "hash of session 23's defaults";
-  EXPECT_EQ(case_hash(CaseParameters{}), 6523367438487022685u) << "hash of the defaults";
+  CaseParameters session26 = CaseParameters{};
+  session26.shifting_beta = 0.1;
+  session26.packing_shifting_beta = 0.0;
+  EXPECT_EQ(case_hash(session26), 6523367438487022685u) << "hash of the defaults of 2026-12-22";
+  // Since 2026-12-23 the defaults are the tiers' model, the defaults of 2026-12-22 with the tiers'
+  // --set shifting_beta=0 --set packing_shifting_beta=0.1 (manifest tiers.<tier>.set)
+  CaseParameters tiers = session26;
+  tiers.shifting_beta = 0.0;
+  tiers.packing_shifting_beta = 0.1;
+  EXPECT_EQ(case_hash(CaseParameters{}), case_hash(tiers));
+  EXPECT_EQ(case_hash(CaseParameters{}), 13097439393675188144u) << "hash of the defaults";
   CaseParameters undeflated, metis;
   undeflated.deflate_uniform_pressure = false;
   metis.block_factor_ordering = "metis";
-  for (const CaseParameters& p : {undeflated, metis, session23}) {
+  for (const CaseParameters& p : {undeflated, metis, session23, session26}) {
     EXPECT_NE(case_hash(p), case_hash(CaseParameters{}));
     EXPECT_NE(case_hash(p), case_hash(archived));
   }
