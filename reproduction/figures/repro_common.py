@@ -158,7 +158,7 @@ def settings_mismatch(manifest, tier, case_id, meta, extra=None):
     settings) is a run of another tier, however it was carried here."""
     want = run_settings(manifest, tier, case_id, extra)[0]
     have = (meta or {}).get("set", {})
-    diffs = ["%s = %s, the tier's %s" % (k, have.get(k, "unset (rbc-run's default)"), want.get(k, "unset"))
+    diffs = ["%s = %s, the tier's %s" % (k, have.get(k, "unset (rbc-run's default when it ran)"), want.get(k, "unset"))
              for k in sorted(set(have) | set(want)) if have.get(k) != want.get(k)]
     return ("made with other settings than the tier's (%s)" % "; ".join(diffs)) if diffs else None
 

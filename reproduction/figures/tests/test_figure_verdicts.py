@@ -155,7 +155,7 @@ class Trend(unittest.TestCase):
         v = self.judge(cases=TREND["cases"][:3])
         self.assertEqual(v["status"], "fail", v)
         self.assertIn("stale run of alpha1_ca0.5, not judged", v["detail"])
-        self.assertIn("shifting_beta = unset (rbc-run's default), the tier's 0", v["detail"])
+        self.assertIn("shifting_beta = unset (rbc-run's default when it ran), the tier's 0", v["detail"])
         self.assertEqual(self.fig.summary("alpha1_ca0.5")[0], None)
         row = [r for r in Figure(self.root, "full", "fig4").table() if r["case"] == "alpha1_ca0.5"][0]
         self.assertEqual(row["motion"], "stale: other settings than the tier's")
