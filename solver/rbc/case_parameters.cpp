@@ -94,7 +94,9 @@ std::vector<KeyInfo> make_table() {
                    "shifting_beta = 0 packs as the runs made before 2026-12-23 did, with shifting_beta = 0.1"));
   // added on 2026-12-22, after the archived runs' checkpoints: at its value of then (0) it stays out of
   // the hash; the default became 0.1 on 2026-12-23, so a default run hashes it
-  t.back().unhashed_value = "0";
+  CaseParameters before_the_key;
+  before_the_key.packing_shifting_beta = 0.0;
+  t.back().unhashed_value = format_value(t.back(), before_the_key, 17);
   t.push_back(real("courant", "1", &P::courant, 0.0, 2.0, true,
                    "time step = courant*d0/max(u0, max speed), at most dt_max_s"));
   t.push_back(real("dt_max_s", "s", &P::dt_max_s, 0.0, 1.0, true,
