@@ -175,7 +175,7 @@ TEST(CaseParameters, HashOfTheArchivedRunsSolverIsThatOfTheirCheckpoints) {
   session23.shifting_beta = 0.1;
   session23.packing_shifting_beta = 0.0;
   EXPECT_EQ(case_hash(session23), 10324451060965409956u) << "hash of session 23's defaults";
-  CaseParameters session26 = CaseParameters{};
+  CaseParameters session26;
   session26.shifting_beta = 0.1;
   session26.packing_shifting_beta = 0.0;
   EXPECT_EQ(case_hash(session26), 6523367438487022685u) << "hash of the defaults of 2026-12-22";
