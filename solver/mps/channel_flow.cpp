@@ -37,6 +37,9 @@ ChannelFlow::ChannelFlow(const ChannelFlowSettings& s)
                s.pressure_radius_over_d0, " d0 (the gradient next to the wall needs wall pressures)");
   rbc::require(s.body_acceleration_m_s2.allFinite(), "channel flow: body_acceleration_m_s2 must be finite");
   rbc::require(s.output_interval_s >= 0.0, "channel flow: output_interval_s must be >= 0, got ", s.output_interval_s);
+  // The pressure-kernel operators (number density, PPE, gradient, shifting) and the collision
+  // pass (< d0) need only the pairs inside the pressure radius.
+  search_.set_near_cutoff(std::min(pressure_kernel_.radius_m, viscosity_kernel_.radius_m));
   if (s.collision) collision_.emplace(s.channel.d0_m, *s.collision);
   if (s.shifting) shifting_.emplace(pressure_kernel_, s.channel.d0_m, *s.shifting);
   if (!s.output_dir.empty()) {
@@ -80,7 +83,7 @@ void ChannelFlow::find_neighbours() {
 
 void ChannelFlow::update_number_density() {
   const auto t0 = Clock::now();
-  particles_.number_density = number_density(particles_.size(), search_.pairs(), pressure_kernel_);
+  particles_.number_density = number_density(particles_.size(), search_.near_pairs(), pressure_kernel_);
   timings_.number_density_s = since(t0);
 }
 
@@ -105,7 +108,7 @@ Eigen::Matrix2Xd ChannelFlow::predict_viscous_velocity() {
 
 void ChannelFlow::solve_pressure(const Eigen::Matrix2Xd& u_star) {
   const auto t0 = Clock::now();
-  pressure_.solve(particles_, u_star, search_.pairs(), dt_s_);
+  pressure_.solve(particles_, u_star, search_.near_pairs(), dt_s_);
   timings_.pressure_assembly_s = pressure_.last_assembly_s();
   timings_.pressure_solve_s = since(t0) - timings_.pressure_assembly_s;
   timings_.pressure_iterations = pressure_.last_report().iterations;
@@ -113,11 +116,11 @@ void ChannelFlow::solve_pressure(const Eigen::Matrix2Xd& u_star) {
 
 void ChannelFlow::correct_and_advect(const Eigen::Matrix2Xd& u_star) {
   const auto t0 = Clock::now();
-  particles_.velocity_m_s = pressure_.corrected_velocity(particles_, u_star, search_.pairs(), dt_s_);
-  if (collision_) collision_->apply(particles_, search_.pairs());
+  particles_.velocity_m_s = pressure_.corrected_velocity(particles_, u_star, search_.near_pairs(), dt_s_);
+  if (collision_) collision_->apply(particles_, search_.near_pairs());
   rbc::ensure_numerics(particles_.velocity_m_s.allFinite(), "channel flow: non-finite velocity at step ", step_);
   particles_.position_m += dt_s_ * particles_.velocity_m_s;
-  if (shifting_) shifting_->apply(particles_, search_.pairs());
+  if (shifting_) shifting_->apply(particles_, search_.near_pairs());
   const double length = lattice_.periodic_length_m();
   for (int k = 0; k < particles_.size(); ++k) {
     double& x = particles_.position_m(0, k);

@@ -114,11 +114,17 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
       residual_of_old.row(c) = (rhs.row(c).transpose() - matrix_ * old_u).transpose();
     }
     const double reference = std::max(residual_of_old.norm(), 1e-12 * rhs.norm());
-    for (int c = 0; c < 2; ++c) {
-      Eigen::VectorXd b = rhs.row(c).transpose();
-      Eigen::VectorXd x = guess.row(c).transpose();
-      report_.component[c] = solver_.solve(b, x, reference);
-      solution.row(c) = x.transpose();
+    report_.components_together = settings_.solve_components_together;
+    if (settings_.solve_components_together) {
+      solution = guess;
+      report_.component[0] = solver_.solve_paired(rhs, solution, reference);
+    } else {
+      for (int c = 0; c < 2; ++c) {
+        Eigen::VectorXd b = rhs.row(c).transpose();
+        Eigen::VectorXd x = guess.row(c).transpose();
+        report_.component[c] = solver_.solve(b, x, reference);
+        solution.row(c) = x.transpose();
+      }
     }
   } else {
     report_.coupled = true;

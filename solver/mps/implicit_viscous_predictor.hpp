@@ -38,9 +38,9 @@ namespace rbc::mps {
 struct ViscousPredictorSettings {
   /// `automatic`: Jacobi-CG at the paper's size (~15 % cheaper there), two-level CG (Jacobi +
   /// aggregation coarse level, TwoLevelPreconditioner) from ~8k unknowns, warm-started from
-  /// u^k + the previous increment. Two-level needs 12-15 iterations per step (both
-  /// components) from 2.9k to 100k particles, where Jacobi-CG needs 31 -> 75 as the domain
-  /// grows (the long waves near the rho/dt floor of the spectrum are what a one-level
+  /// u^k + the previous increment. Two-level needs 12-15 iterations per step (x and y solved
+  /// apart; 7-8 with both in one CG, solve_components_together) from 2.9k to 100k particles,
+  /// where Jacobi-CG needs 31 -> 75 (17 in one CG at 2.9k) as the domain grows (the long waves near the rho/dt floor of the spectrum are what a one-level
   /// preconditioner cannot reach); CHOLMOD refactorisation every step is far slower
   /// (BENCHMARKS.md).
   /// The tolerance is relative to the residual of u^k over both components (the force
@@ -55,13 +55,20 @@ struct ViscousPredictorSettings {
   /// Start CG from u^k + (u* - u)_{previous step} instead of u^k (same particle numbering
   /// assumed; a change in the particle count falls back to u^k).
   bool extrapolate_warm_start = true;
+  /// Solve x and y in one CG on blockdiag(A, A) (PairedComponentOperator: each matrix entry
+  /// read once for both components) instead of one CG per component. The stopping bound is the
+  /// same norm over both components; together it holds for their sum, so each component's
+  /// residual is at most what the separate solves allowed it. Measured (BENCHMARKS.md, "x and y
+  /// in one CG"): fewer matrix passes per step at every size.
+  bool solve_components_together = true;
   /// Aggregate edge for two_level_cg in units of the viscosity kernel radius (1.3 x 3.1 d0
   /// = 4 d0: ~16 particles per aggregate).
   double aggregate_size_over_radius = 1.3;
 };
 
 struct ViscousSolveReport {
-  SpdSolveReport component[2];  ///< x, y (or [0] only for a coupled 2n solve)
+  SpdSolveReport component[2];  ///< x, y; [0] only when both are solved together or coupled
+  bool components_together = false;
   double assembly_s = 0.0;
   bool coupled = false;
 };

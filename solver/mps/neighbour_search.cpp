@@ -20,7 +20,23 @@ Eigen::Vector2d NeighbourSearch::minimum_image(Eigen::Vector2d d) const {
   return d;
 }
 
+void NeighbourSearch::set_near_cutoff(double near_cutoff_m) {
+  rbc::require(near_cutoff_m > 0.0 && near_cutoff_m <= cutoff_m_, "neighbour search: near cutoff must be in (0, ",
+               cutoff_m_, "] m, got ", near_cutoff_m);
+  has_near_ = near_cutoff_m < cutoff_m_;
+  near_cutoff_m_ = near_cutoff_m;
+  near_pairs_.clear();
+}
+
 void NeighbourSearch::rebuild(const Eigen::Matrix2Xd& position_m) {
+  list_pairs(position_m);
+  if (!has_near_) return;
+  near_pairs_.clear();
+  for (const auto& q : pairs_)
+    if (q.distance_m < near_cutoff_m_) near_pairs_.push_back(q);
+}
+
+void NeighbourSearch::list_pairs(const Eigen::Matrix2Xd& position_m) {
   const int n = static_cast<int>(position_m.cols());
   pairs_.clear();
   if (n == 0) return;
@@ -80,8 +96,8 @@ void NeighbourSearch::rebuild(const Eigen::Matrix2Xd& position_m) {
         if (r2 >= cutoff2) continue;
         const int b = ids[t];
         const double r = std::sqrt(r2);
-        if (a < b) pairs_.push_back({a, b, Eigen::Vector2d(dx, dy), r});
-        else pairs_.push_back({b, a, Eigen::Vector2d(-dx, -dy), r});
+        if (a < b) pairs_.push_back({Eigen::Vector2d(dx, dy), r, a, b});
+        else pairs_.push_back({Eigen::Vector2d(-dx, -dy), r, b, a});
       }
     }
   };

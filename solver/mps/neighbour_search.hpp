@@ -10,12 +10,15 @@
 namespace rbc::mps {
 
 /// One unordered pair i < j closer than the cutoff; r_ij = r_j - r_i (minimum image).
+/// The 16-byte-aligned vector comes first so the pair packs into 32 bytes, not 48: every
+/// operator streams the pair list once per step.
 struct NeighbourPair {
-  int i = 0;
-  int j = 0;
   Eigen::Vector2d r_ij_m = Eigen::Vector2d::Zero();
   double distance_m = 0.0;
+  int i = 0;
+  int j = 0;
 };
+static_assert(sizeof(NeighbourPair) == 32, "NeighbourPair should pack into 32 bytes");
 
 class NeighbourSearch {
 public:
@@ -23,20 +26,32 @@ public:
   /// minimum image is unique). InputError otherwise.
   NeighbourSearch(double cutoff_m, double periodic_length_m);
 
+  /// Also keep the pairs closer than near_cutoff_m (in (0, cutoff]) apart, in the order of
+  /// pairs(): the operators on a shorter kernel (pressure r_e = 2.1 d0 beside the viscous 3.1 d0)
+  /// then skip the ~55 % of pairs their weight is zero on, with the same sums term for term.
+  void set_near_cutoff(double near_cutoff_m);
+
   /// Lists all pairs closer than the cutoff. x need not be wrapped into [0, L).
   void rebuild(const Eigen::Matrix2Xd& position_m);
 
   [[nodiscard]] const std::vector<NeighbourPair>& pairs() const { return pairs_; }
+  /// The pairs closer than the near cutoff (all pairs if none is set).
+  [[nodiscard]] const std::vector<NeighbourPair>& near_pairs() const { return has_near_ ? near_pairs_ : pairs_; }
   [[nodiscard]] double cutoff_m() const { return cutoff_m_; }
   [[nodiscard]] double periodic_length_m() const { return length_m_; }
   /// Shortest periodic image of a separation vector.
   [[nodiscard]] Eigen::Vector2d minimum_image(Eigen::Vector2d d) const;
 
 private:
+  void list_pairs(const Eigen::Matrix2Xd& position_m);
+
   double cutoff_m_;
   double length_m_;
   int cells_x_;
   std::vector<NeighbourPair> pairs_;
+  bool has_near_ = false;
+  double near_cutoff_m_ = 0.0;
+  std::vector<NeighbourPair> near_pairs_;
   std::vector<int> cell_start_;
   std::vector<int> sorted_;
   std::vector<int> cell_of_;

@@ -1,6 +1,7 @@
 #include "solver/mps/sparse_spd_solver.hpp"
 
 #include "solver/common/error.hpp"
+#include "solver/mps/paired_component_operator.hpp"
 #include "solver/mps/two_level_preconditioner.hpp"
 
 #include <Eigen/CholmodSupport>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <optional>
 
@@ -40,6 +42,14 @@ struct SparseSpdSolver::Impl {
   std::optional<Cholmod> cholmod;
   using TwoLevelCg = Eigen::ConjugateGradient<SparseMatrixRM, Eigen::Lower | Eigen::Upper, TwoLevelPreconditioner>;
   std::optional<TwoLevelCg> two_level;
+  // Both components in one CG, with the scalar preconditioner of set_matrix applied to each.
+  using PairedJacobiCg = Eigen::ConjugateGradient<PairedComponentOperator, Eigen::Lower | Eigen::Upper,
+                                                  PairedComponentPreconditioner<Eigen::DiagonalPreconditioner<double>>>;
+  using PairedTwoLevelCg = Eigen::ConjugateGradient<PairedComponentOperator, Eigen::Lower | Eigen::Upper,
+                                                    PairedComponentPreconditioner<TwoLevelPreconditioner>>;
+  std::optional<PairedJacobiCg> paired_jacobi;
+  std::optional<PairedTwoLevelCg> paired_two_level;
+  PairedComponentOperator paired_operator;
   std::shared_ptr<const std::vector<int>> aggregates;
   int aggregate_count = 0;
   Eigen::SparseMatrix<double> column_major;
@@ -131,6 +141,58 @@ SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd&
     rbc::ensure_numerics(impl_->cholmod->info() == Eigen::Success, "CHOLMOD solve failed");
     break;
   }
+  }
+  report.solve_s = seconds_since(t0);
+  return report;
+}
+
+SpdSolveReport SparseSpdSolver::solve_paired(const Eigen::Matrix2Xd& b, Eigen::Matrix2Xd& x, double reference_norm) {
+  rbc::ensure_numerics(impl_->a != nullptr, "SparseSpdSolver::solve_paired called before set_matrix");
+  rbc::ensure_numerics(b.cols() == impl_->a->rows() && x.cols() == b.cols(), "SparseSpdSolver::solve_paired: ",
+                       b.cols(), " right-hand-side and ", x.cols(), " guess columns for ", impl_->a->rows(), " unknowns");
+  if (active_ != SpdSolverMethod::jacobi_cg && active_ != SpdSolverMethod::two_level_cg) {
+    SpdSolveReport report;
+    double residual2 = 0.0;
+    for (int c = 0; c < 2; ++c) {
+      Eigen::VectorXd xc = x.row(c).transpose();
+      const SpdSolveReport rc = solve(b.row(c).transpose(), xc, reference_norm);
+      x.row(c) = xc.transpose();
+      report.iterations += rc.iterations;
+      report.solve_s += rc.solve_s;
+      residual2 += rc.relative_residual * rc.relative_residual;
+    }
+    report.setup_s = setup_s_;
+    report.relative_residual = std::sqrt(residual2);
+    return report;
+  }
+  const Eigen::Map<const Eigen::VectorXd> bv(b.data(), b.size());
+  Eigen::Map<Eigen::VectorXd> xv(x.data(), x.size());
+  const double bn = bv.norm();
+  const double tolerance =
+      bn > 0.0 ? std::clamp(settings_.relative_tolerance * reference_norm / bn, 1e-13, 0.5) : settings_.relative_tolerance;
+  SpdSolveReport report;
+  report.setup_s = setup_s_;
+  const auto t0 = std::chrono::steady_clock::now();
+  impl_->paired_operator = PairedComponentOperator(*impl_->a);
+  auto run_cg = [&](auto& cg, const auto& scalar_preconditioner) {
+    cg.setMaxIterations(settings_.max_iterations);
+    cg.setTolerance(tolerance);
+    cg.preconditioner().set_scalar(&scalar_preconditioner);
+    cg.compute(impl_->paired_operator);
+    const Eigen::VectorXd guess = xv;
+    xv = cg.solveWithGuess(bv, guess);
+    report.iterations = static_cast<int>(cg.iterations());
+    report.relative_residual = reference_norm > 0.0 ? cg.error() * bn / reference_norm : cg.error();
+    rbc::ensure_numerics(cg.info() == Eigen::Success, "conjugate gradients (", to_string(active_),
+                         ", both components) did not converge: relative residual ", report.relative_residual, " after ",
+                         cg.iterations(), " iterations (tolerance ", settings_.relative_tolerance, ")");
+  };
+  if (active_ == SpdSolverMethod::jacobi_cg) {
+    if (!impl_->paired_jacobi) impl_->paired_jacobi.emplace();
+    run_cg(*impl_->paired_jacobi, impl_->jacobi->preconditioner());
+  } else {
+    if (!impl_->paired_two_level) impl_->paired_two_level.emplace();
+    run_cg(*impl_->paired_two_level, impl_->two_level->preconditioner());
   }
   report.solve_s = seconds_since(t0);
   return report;

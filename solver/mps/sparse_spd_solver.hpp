@@ -68,6 +68,12 @@ public:
   /// residual of the old solution over both velocity components); the effective tolerance
   /// relative to ||b|| is clamped to [1e-13, 0.5].
   SpdSolveReport solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double reference_norm);
+  /// Solves A x_c = b_c for both rows c of b (two right-hand sides on the one matrix, e.g. the
+  /// velocity components) to ||B - A X|| <= relative_tolerance * reference_norm over both
+  /// together. With jacobi_cg and two_level_cg one CG runs on blockdiag(A, A)
+  /// (PairedComponentOperator), which reads A once per iteration for both; the other methods
+  /// solve the rows in turn, each to the same bound. x holds the guess on entry.
+  SpdSolveReport solve_paired(const Eigen::Matrix2Xd& b, Eigen::Matrix2Xd& x, double reference_norm);
 
   [[nodiscard]] const SpdSolverSettings& settings() const { return settings_; }
   [[nodiscard]] double last_setup_s() const { return setup_s_; }

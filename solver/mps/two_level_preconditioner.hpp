@@ -82,6 +82,27 @@ public:
     return z;
   }
 
+  /// The same for both components of an interleaved vector (x of unknown u at 2u, y at 2u+1),
+  /// with one coarse solve for the two (PairedComponentOperator's layout).
+  [[nodiscard]] Eigen::VectorXd solve_interleaved(const Eigen::Ref<const Eigen::VectorXd>& r) const {
+    const std::vector<int>& agg = *aggregate_of_;
+    const Eigen::Index m = r.size() / 2;
+    Eigen::Matrix<double, Eigen::Dynamic, 2> restricted = Eigen::Matrix<double, Eigen::Dynamic, 2>::Zero(count_, 2);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const int g = agg[static_cast<std::size_t>(i)];
+      restricted(g, 0) += r[2 * i];
+      restricted(g, 1) += r[2 * i + 1];
+    }
+    const Eigen::Matrix<double, Eigen::Dynamic, 2> coarse = solver_.solve(restricted);
+    Eigen::VectorXd z(r.size());
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const int g = agg[static_cast<std::size_t>(i)];
+      z[2 * i] = inverse_diagonal_[i] * r[2 * i] + coarse(g, 0);
+      z[2 * i + 1] = inverse_diagonal_[i] * r[2 * i + 1] + coarse(g, 1);
+    }
+    return z;
+  }
+
   [[nodiscard]] Eigen::ComputationInfo info() const { return info_; }
 
 private:

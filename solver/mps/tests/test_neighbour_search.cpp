@@ -77,6 +77,33 @@ TEST(NeighbourSearch, CountingSortGivesTheComparisonSortOrder) {
   EXPECT_THROW(sort_pairs_by_index(bad, 10, scratch), rbc::NumericalError);
 }
 
+TEST(NeighbourSearch, NearPairsAreTheCloserPairsInTheSameOrder) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 20.0);
+  Eigen::Matrix2Xd x(2, 900);
+  for (int k = 0; k < x.cols(); ++k) x.col(k) = Eigen::Vector2d(u(rng), u(rng));
+  NeighbourSearch s(3.1, 20.0);
+  s.rebuild(x);
+  EXPECT_EQ(&s.near_pairs(), &s.pairs()) << "without a near cutoff the near pairs are all pairs";
+  s.set_near_cutoff(2.1);
+  s.rebuild(x);
+  std::vector<std::pair<int, int>> expected;
+  for (const auto& p : s.pairs())
+    if (p.distance_m < 2.1) expected.emplace_back(p.i, p.j);
+  std::vector<std::pair<int, int>> near;
+  for (const auto& p : s.near_pairs()) near.emplace_back(p.i, p.j);
+  EXPECT_EQ(near, expected);
+  EXPECT_GT(near.size(), 0u);
+  EXPECT_LT(near.size(), s.pairs().size());
+  const std::set<std::pair<int, int>> near_set(near.begin(), near.end());
+  EXPECT_EQ(near_set, brute_force(x, 2.1, 20.0));
+  EXPECT_THROW(s.set_near_cutoff(3.2), rbc::InputError);
+  EXPECT_THROW(s.set_near_cutoff(0.0), rbc::InputError);
+  s.set_near_cutoff(3.1);  // the full cutoff: no separate list
+  s.rebuild(x);
+  EXPECT_EQ(&s.near_pairs(), &s.pairs());
+}
+
 TEST(NeighbourSearch, RejectsTooShortPeriod) {
   EXPECT_THROW(NeighbourSearch(1.0, 2.5), rbc::InputError);
   EXPECT_THROW(NeighbourSearch(0.0, 10.0), rbc::InputError);

@@ -4,6 +4,7 @@
 #include "solver/mps/implicit_viscous_predictor.hpp"
 #include "solver/mps/neighbour_search.hpp"
 #include "solver/mps/operators.hpp"
+#include "solver/mps/paired_component_operator.hpp"
 #include "solver/mps/pressure_solver.hpp"
 #include "solver/mps/sparse_spd_solver.hpp"
 
@@ -80,6 +81,93 @@ TEST(SparseSpdSolver, AllMethodsAgreeOnViscousMatrix) {
     else EXPECT_LT((x - reference).norm() / reference.norm(), 1e-8) << to_string(m);
     std::printf("%s: %d iterations, residual %.2e\n", to_string(m).c_str(), r.iterations, r.relative_residual);
   }
+}
+
+TEST(SparseSpdSolver, PairedSolveMatchesComponentSolves) {
+  const ChannelSpec spec = small_channel();
+  Particles p = ChannelLattice(spec).build();
+  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), ChannelLattice(spec).walls(), d0);
+  pred.assemble(p, s.pairs(), 4e-5);
+  const SparseMatrixRM& a = pred.matrix();
+  const int m = pred.unknown_count();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g;
+  Eigen::Matrix2Xd b(2, m);
+  for (int u = 0; u < m; ++u) b.col(u) = Eigen::Vector2d(g(rng), 3.0 * g(rng));
+
+  // The operator on interleaved components is A applied to each row of b.
+  const PairedComponentOperator op(a);
+  const Eigen::Map<const Eigen::VectorXd> bv(b.data(), 2 * m);
+  const Eigen::VectorXd product = op * bv;
+  const Eigen::Map<const Eigen::Matrix2Xd> paired(product.data(), 2, m);
+  for (int c = 0; c < 2; ++c) {
+    const Eigen::VectorXd expected = a * b.row(c).transpose();
+    EXPECT_LT((paired.row(c).transpose() - expected).norm() / expected.norm(), 1e-14) << "component " << c;
+  }
+
+  Eigen::Matrix2Xd reference(2, m);
+  {
+    SparseSpdSolver direct({SpdSolverMethod::cholmod, 1e-10, 1});
+    direct.set_matrix(a);
+    for (int c = 0; c < 2; ++c) {
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(m);
+      direct.solve(b.row(c).transpose(), x);
+      reference.row(c) = x.transpose();
+    }
+  }
+  for (auto method : {SpdSolverMethod::cholmod, SpdSolverMethod::jacobi_cg, SpdSolverMethod::incomplete_cholesky_cg,
+                      SpdSolverMethod::two_level_cg}) {
+    SparseSpdSolver solver({method, 1e-10, 5000});
+    std::vector<int> aggregates(static_cast<std::size_t>(m));
+    for (int i = 0; i < m; ++i) aggregates[static_cast<std::size_t>(i)] = i / 16;
+    solver.set_aggregates(aggregates, (m + 15) / 16);
+    solver.set_matrix(a);
+    Eigen::Matrix2Xd x = Eigen::Matrix2Xd::Zero(2, m);
+    const auto r = solver.solve_paired(b, x, b.norm());
+    Eigen::Matrix2Xd residual(2, m);
+    for (int c = 0; c < 2; ++c) residual.row(c) = (b.row(c).transpose() - a * x.row(c).transpose()).transpose();
+    EXPECT_LT(residual.norm() / b.norm(), 1e-9) << to_string(method);
+    EXPECT_LE(r.relative_residual, 1e-10 * (1 + 1e-6)) << to_string(method);
+    EXPECT_LT((x - reference).norm() / reference.norm(), 1e-8) << to_string(method);
+    std::printf("%s, both components: %d iterations, residual %.2e\n", to_string(method).c_str(), r.iterations,
+                r.relative_residual);
+  }
+}
+
+TEST(ImplicitViscousPredictor, ComponentsTogetherMatchSeparateSolves) {
+  const ChannelSpec spec = small_channel();
+  const ChannelLattice lattice(spec);
+  Particles p = lattice.build();
+  std::mt19937 rng(13);
+  std::normal_distribution<double> g(0.0, 1e-3);
+  for (int k = 0; k < p.size(); ++k)
+    if (is_mobile(p.type[static_cast<std::size_t>(k)])) p.velocity_m_s.col(k) = Eigen::Vector2d(g(rng), g(rng));
+  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  const Eigen::Matrix2Xd f = Eigen::Matrix2Xd::Constant(2, p.size(), 3.0e4);
+  for (auto method : {SpdSolverMethod::jacobi_cg, SpdSolverMethod::two_level_cg}) {
+    Eigen::Matrix2Xd u[2];
+    for (int together = 0; together < 2; ++together) {
+      ViscousPredictorSettings vs;
+      vs.solver = {method, 1e-10, 5000};
+      vs.solve_components_together = together == 1;
+      ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), lattice.walls(), d0, vs);
+      pred.assemble(p, s.pairs(), 4e-5);
+      u[together] = pred.solve(p, f);
+      EXPECT_EQ(pred.last_report().components_together, together == 1);
+      if (together == 1) {
+        EXPECT_EQ(pred.last_report().component[1].iterations, 0);
+      }
+    }
+    EXPECT_LT((u[0] - u[1]).norm() / u[0].norm(), 1e-9) << to_string(method);
+  }
+  // At the default tolerance the step's residual bound holds over both components together.
+  ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), lattice.walls(), d0);
+  pred.assemble(p, s.pairs(), 4e-5);
+  (void)pred.solve(p, f);
+  EXPECT_LE(pred.last_report().component[0].relative_residual, 1e-3);
 }
 
 TEST(ImplicitViscousPredictor, LinearCouetteProfileIsSteadyToSolverTolerance) {
