@@ -19,6 +19,23 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+/// Eigen's CG stops at ||r|| <= tol ||b||: the tolerance that makes that the bound
+/// relative_tolerance * reference_norm, clamped to [1e-13, 0.5].
+double tolerance_relative_to_b(double relative_tolerance, double reference_norm, double b_norm) {
+  return b_norm > 0.0 ? std::clamp(relative_tolerance * reference_norm / b_norm, 1e-13, 0.5) : relative_tolerance;
+}
+
+/// Fills the report from a finished CG; NumericalError if it did not converge.
+template <typename Cg>
+void report_cg(const Cg& cg, double b_norm, double reference_norm, SpdSolverMethod method, const char* what,
+               double relative_tolerance, SpdSolveReport& report) {
+  report.iterations = static_cast<int>(cg.iterations());
+  report.relative_residual = reference_norm > 0.0 ? cg.error() * b_norm / reference_norm : cg.error();
+  rbc::ensure_numerics(cg.info() == Eigen::Success, "conjugate gradients (", to_string(method), what,
+                       ") did not converge: relative residual ", report.relative_residual, " after ", cg.iterations(),
+                       " iterations (tolerance ", relative_tolerance, ")");
+}
 } // namespace
 
 std::string to_string(SpdSolverMethod m) {
@@ -115,20 +132,14 @@ SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd&
 SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double reference_norm) {
   rbc::ensure_numerics(impl_->a != nullptr, "SparseSpdSolver::solve called before set_matrix");
   const double bn = b.norm();
-  // Eigen's criterion is relative to ||b||: rescale the tolerance to the common reference.
-  const double tolerance =
-      bn > 0.0 ? std::clamp(settings_.relative_tolerance * reference_norm / bn, 1e-13, 0.5) : settings_.relative_tolerance;
+  const double tolerance = tolerance_relative_to_b(settings_.relative_tolerance, reference_norm, bn);
   SpdSolveReport report;
   report.setup_s = setup_s_;
   const auto t0 = std::chrono::steady_clock::now();
   auto run_cg = [&](auto& cg) {
     cg.setTolerance(tolerance);
     x = cg.solveWithGuess(b, x);
-    report.iterations = static_cast<int>(cg.iterations());
-    report.relative_residual = reference_norm > 0.0 ? cg.error() * bn / reference_norm : cg.error();
-    rbc::ensure_numerics(cg.info() == Eigen::Success, "conjugate gradients (", to_string(active_),
-                         ") did not converge: relative residual ", report.relative_residual, " after ", cg.iterations(),
-                         " iterations (tolerance ", settings_.relative_tolerance, ")");
+    report_cg(cg, bn, reference_norm, active_, "", settings_.relative_tolerance, report);
   };
   switch (active_) {
   case SpdSolverMethod::automatic: break;  // resolved in set_matrix
@@ -168,8 +179,7 @@ SpdSolveReport SparseSpdSolver::solve_paired(const Eigen::Matrix2Xd& b, Eigen::M
   const Eigen::Map<const Eigen::VectorXd> bv(b.data(), b.size());
   Eigen::Map<Eigen::VectorXd> xv(x.data(), x.size());
   const double bn = bv.norm();
-  const double tolerance =
-      bn > 0.0 ? std::clamp(settings_.relative_tolerance * reference_norm / bn, 1e-13, 0.5) : settings_.relative_tolerance;
+  const double tolerance = tolerance_relative_to_b(settings_.relative_tolerance, reference_norm, bn);
   SpdSolveReport report;
   report.setup_s = setup_s_;
   const auto t0 = std::chrono::steady_clock::now();
@@ -181,11 +191,7 @@ SpdSolveReport SparseSpdSolver::solve_paired(const Eigen::Matrix2Xd& b, Eigen::M
     cg.compute(impl_->paired_operator);
     const Eigen::VectorXd guess = xv;
     xv = cg.solveWithGuess(bv, guess);
-    report.iterations = static_cast<int>(cg.iterations());
-    report.relative_residual = reference_norm > 0.0 ? cg.error() * bn / reference_norm : cg.error();
-    rbc::ensure_numerics(cg.info() == Eigen::Success, "conjugate gradients (", to_string(active_),
-                         ", both components) did not converge: relative residual ", report.relative_residual, " after ",
-                         cg.iterations(), " iterations (tolerance ", settings_.relative_tolerance, ")");
+    report_cg(cg, bn, reference_norm, active_, ", both components", settings_.relative_tolerance, report);
   };
   if (active_ == SpdSolverMethod::jacobi_cg) {
     if (!impl_->paired_jacobi) impl_->paired_jacobi.emplace();

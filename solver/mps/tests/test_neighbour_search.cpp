@@ -23,6 +23,14 @@ std::set<std::pair<int, int>> brute_force(const Eigen::Matrix2Xd& x, double cuto
     }
   return out;
 }
+
+Eigen::Matrix2Xd random_points_in_square(int count, double side, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, side);
+  Eigen::Matrix2Xd x(2, count);
+  for (int k = 0; k < count; ++k) x.col(k) = Eigen::Vector2d(u(rng), u(rng));
+  return x;
+}
 } // namespace
 
 TEST(NeighbourSearch, MatchesBruteForceWithPeriodicWrap) {
@@ -53,10 +61,7 @@ TEST(NeighbourSearch, MatchesBruteForceWithPeriodicWrap) {
 }
 
 TEST(NeighbourSearch, CountingSortGivesTheComparisonSortOrder) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(0.0, 20.0);
-  Eigen::Matrix2Xd x(2, 900);
-  for (int k = 0; k < x.cols(); ++k) x.col(k) = Eigen::Vector2d(u(rng), u(rng));
+  const Eigen::Matrix2Xd x = random_points_in_square(900, 20.0, 7);
   NeighbourSearch s(3.1, 20.0);
   s.rebuild(x);
   auto expected = s.pairs();
@@ -78,10 +83,7 @@ TEST(NeighbourSearch, CountingSortGivesTheComparisonSortOrder) {
 }
 
 TEST(NeighbourSearch, NearPairsAreTheCloserPairsInTheSameOrder) {
-  std::mt19937 rng(21);
-  std::uniform_real_distribution<double> u(0.0, 20.0);
-  Eigen::Matrix2Xd x(2, 900);
-  for (int k = 0; k < x.cols(); ++k) x.col(k) = Eigen::Vector2d(u(rng), u(rng));
+  const Eigen::Matrix2Xd x = random_points_in_square(900, 20.0, 21);
   NeighbourSearch s(3.1, 20.0);
   s.rebuild(x);
   EXPECT_EQ(&s.near_pairs(), &s.pairs()) << "without a near cutoff the near pairs are all pairs";

@@ -25,6 +25,15 @@ ChannelSpec small_channel() {
   s.top_wall_velocity_m_s = Eigen::Vector2d(-1e-2, 0);
   return s;
 }
+/// The lattice of `lattice` with random mobile-particle velocities of ~1 mm/s.
+Particles randomly_moving(const ChannelLattice& lattice, unsigned seed) {
+  Particles p = lattice.build();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1e-3);
+  for (int k = 0; k < p.size(); ++k)
+    if (is_mobile(p.type[static_cast<std::size_t>(k)])) p.velocity_m_s.col(k) = Eigen::Vector2d(g(rng), g(rng));
+  return p;
+}
 } // namespace
 
 TEST(SymmetricPairAssembler, MatchesTriplets) {
@@ -139,11 +148,7 @@ TEST(SparseSpdSolver, PairedSolveMatchesComponentSolves) {
 TEST(ImplicitViscousPredictor, ComponentsTogetherMatchSeparateSolves) {
   const ChannelSpec spec = small_channel();
   const ChannelLattice lattice(spec);
-  Particles p = lattice.build();
-  std::mt19937 rng(13);
-  std::normal_distribution<double> g(0.0, 1e-3);
-  for (int k = 0; k < p.size(); ++k)
-    if (is_mobile(p.type[static_cast<std::size_t>(k)])) p.velocity_m_s.col(k) = Eigen::Vector2d(g(rng), g(rng));
+  const Particles p = randomly_moving(lattice, 13);
   NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
   s.rebuild(p.position_m);
   const Eigen::Matrix2Xd f = Eigen::Matrix2Xd::Constant(2, p.size(), 3.0e4);
@@ -194,11 +199,7 @@ TEST(ImplicitViscousPredictor, LinearCouetteProfileIsSteadyToSolverTolerance) {
 TEST(ImplicitViscousPredictor, CoupledBlockPathMatchesComponentPath) {
   const ChannelSpec spec = small_channel();
   const ChannelLattice lattice(spec);
-  Particles p = lattice.build();
-  std::mt19937 rng(9);
-  std::normal_distribution<double> g(0.0, 1e-3);
-  for (int k = 0; k < p.size(); ++k)
-    if (is_mobile(p.type[static_cast<std::size_t>(k)])) p.velocity_m_s.col(k) = Eigen::Vector2d(g(rng), g(rng));
+  const Particles p = randomly_moving(lattice, 9);
   NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
   s.rebuild(p.position_m);
   ViscousPredictorSettings vs{{SpdSolverMethod::cholmod, 1e-10, 100}, 0.1};
