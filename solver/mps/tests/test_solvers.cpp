@@ -34,6 +34,16 @@ Particles randomly_moving(const ChannelLattice& lattice, unsigned seed) {
     if (is_mobile(p.type[static_cast<std::size_t>(k)])) p.velocity_m_s.col(k) = Eigen::Vector2d(g(rng), g(rng));
   return p;
 }
+/// The default viscous predictor assembled on the resting small channel (dt = 4e-5 s).
+ImplicitViscousPredictor predictor_on_small_channel() {
+  const ChannelSpec spec = small_channel();
+  const Particles p = ChannelLattice(spec).build();
+  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), ChannelLattice(spec).walls(), d0);
+  pred.assemble(p, s.pairs(), 4e-5);
+  return pred;
+}
 } // namespace
 
 TEST(SymmetricPairAssembler, MatchesTriplets) {
@@ -65,12 +75,7 @@ TEST(SymmetricPairAssembler, MatchesTriplets) {
 }
 
 TEST(SparseSpdSolver, AllMethodsAgreeOnViscousMatrix) {
-  const ChannelSpec spec = small_channel();
-  Particles p = ChannelLattice(spec).build();
-  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
-  s.rebuild(p.position_m);
-  ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), ChannelLattice(spec).walls(), d0);
-  pred.assemble(p, s.pairs(), 4e-5);
+  const ImplicitViscousPredictor pred = predictor_on_small_channel();
   std::mt19937 rng(5);
   std::normal_distribution<double> g;
   Eigen::VectorXd b(pred.unknown_count());
@@ -93,12 +98,7 @@ TEST(SparseSpdSolver, AllMethodsAgreeOnViscousMatrix) {
 }
 
 TEST(SparseSpdSolver, PairedSolveMatchesComponentSolves) {
-  const ChannelSpec spec = small_channel();
-  Particles p = ChannelLattice(spec).build();
-  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
-  s.rebuild(p.position_m);
-  ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), ChannelLattice(spec).walls(), d0);
-  pred.assemble(p, s.pairs(), 4e-5);
+  const ImplicitViscousPredictor pred = predictor_on_small_channel();
   const SparseMatrixRM& a = pred.matrix();
   const int m = pred.unknown_count();
   std::mt19937 rng(11);
