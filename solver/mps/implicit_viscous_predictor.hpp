@@ -40,8 +40,9 @@ struct ViscousPredictorSettings {
   /// aggregation coarse level, TwoLevelPreconditioner) from ~8k unknowns, warm-started from
   /// u^k + the previous increment. Two-level needs 12-15 iterations per step (x and y solved
   /// apart; 7-8 with both in one CG, solve_components_together) from 2.9k to 100k particles,
-  /// where Jacobi-CG needs 31 -> 75 (17 in one CG at 2.9k) as the domain grows (the long waves near the rho/dt floor of the spectrum are what a one-level
-  /// preconditioner cannot reach); CHOLMOD refactorisation every step is far slower
+  /// where Jacobi-CG needs 31 -> 75 (17 in one CG at 2.9k) as the domain grows (the long
+  /// waves near the rho/dt floor of the spectrum are what a one-level preconditioner cannot
+  /// reach); CHOLMOD refactorisation every step is far slower
   /// (BENCHMARKS.md).
   /// The tolerance is relative to the residual of u^k over both components (the force
   /// imbalance the step removes), so the step's change is solved to 0.1 % however small the
@@ -59,7 +60,8 @@ struct ViscousPredictorSettings {
   /// read once for both components) instead of one CG per component. The stopping bound is the
   /// same norm over both components; together it holds for their sum, so each component's
   /// residual is at most what the separate solves allowed it. Measured (BENCHMARKS.md, "x and y
-  /// in one CG"): fewer matrix passes per step at every size.
+  /// in one CG"): ~45 % fewer matrix passes per step at every size; the solve is 21 % cheaper
+  /// with Jacobi-CG (2.9k particles), no cheaper with two-level CG, whose set-up leads.
   bool solve_components_together = true;
   /// Aggregate edge for two_level_cg in units of the viscosity kernel radius (1.3 x 3.1 d0
   /// = 4 d0: ~16 particles per aggregate).
