@@ -71,12 +71,27 @@ struct SparseSpdSolver::Impl {
   int aggregate_count = 0;
   Eigen::SparseMatrix<double> column_major;
   const SparseMatrixRM* a = nullptr;
+  // Two-level coarse-level reuse: its age in set_matrix calls (-1: none yet), the most iterations a
+  // solve took while it was fresh, and whether a later solve asked for a rebuild.
+  int coarse_age = -1;
+  int fresh_iterations = 0;
+  bool rebuild_coarse = false;
+  void note_two_level_solve(int iterations, double ratio);
 };
+
+void SparseSpdSolver::Impl::note_two_level_solve(int iterations, double ratio) {
+  if (coarse_age == 0) fresh_iterations = std::max(fresh_iterations, iterations);
+  else if (iterations > ratio * std::max(fresh_iterations, 1)) rebuild_coarse = true;
+}
 
 SparseSpdSolver::SparseSpdSolver(SpdSolverSettings settings) : settings_(settings), impl_(std::make_unique<Impl>()) {
   rbc::require(settings.relative_tolerance > 0.0 && settings.relative_tolerance < 1.0,
                "solver: relative_tolerance must be in (0, 1), got ", settings.relative_tolerance);
   rbc::require(settings.max_iterations > 0, "solver: max_iterations must be > 0, got ", settings.max_iterations);
+  rbc::require(settings.two_level_coarse_reuse >= 1, "solver: two_level_coarse_reuse must be >= 1, got ",
+               settings.two_level_coarse_reuse);
+  rbc::require(settings.two_level_rebuild_iteration_ratio >= 1.0,
+               "solver: two_level_rebuild_iteration_ratio must be >= 1, got ", settings.two_level_rebuild_iteration_ratio);
 }
 SparseSpdSolver::~SparseSpdSolver() = default;
 SparseSpdSolver::SparseSpdSolver(SparseSpdSolver&&) noexcept = default;
@@ -112,7 +127,20 @@ void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
                          "two_level_cg: set_aggregates() must give one aggregate per unknown");
     if (!impl_->two_level) impl_->two_level.emplace();
     impl_->two_level->setMaxIterations(settings_.max_iterations);
-    impl_->two_level->preconditioner().set_aggregates(impl_->aggregates, impl_->aggregate_count);
+    {
+      auto& preconditioner = impl_->two_level->preconditioner();
+      const bool keep = impl_->coarse_age >= 0 && impl_->coarse_age + 1 < settings_.two_level_coarse_reuse &&
+                        !impl_->rebuild_coarse && preconditioner.rows() == a.rows();
+      if (keep) {
+        ++impl_->coarse_age;
+      } else {
+        preconditioner.set_aggregates(impl_->aggregates, impl_->aggregate_count);
+        impl_->coarse_age = 0;
+        impl_->fresh_iterations = 0;
+        impl_->rebuild_coarse = false;
+      }
+      preconditioner.keep_coarse_level(keep);
+    }
     impl_->two_level->compute(a);
     rbc::ensure_numerics(impl_->two_level->preconditioner().info() == Eigen::Success, "two-level coarse factorisation failed");
     break;
@@ -145,7 +173,11 @@ SpdSolveReport SparseSpdSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd&
   case SpdSolverMethod::automatic: break;  // resolved in set_matrix
   case SpdSolverMethod::jacobi_cg: run_cg(*impl_->jacobi); break;
   case SpdSolverMethod::incomplete_cholesky_cg: run_cg(*impl_->ic); break;
-  case SpdSolverMethod::two_level_cg: run_cg(*impl_->two_level); break;
+  case SpdSolverMethod::two_level_cg:
+    run_cg(*impl_->two_level);
+    report.coarse_level_age = impl_->coarse_age;
+    impl_->note_two_level_solve(report.iterations, settings_.two_level_rebuild_iteration_ratio);
+    break;
   case SpdSolverMethod::cholmod: {
     x = impl_->cholmod->solve(b);
     report.relative_residual = reference_norm > 0.0 ? (b - *impl_->a * x).norm() / reference_norm : 0.0;
@@ -199,6 +231,8 @@ SpdSolveReport SparseSpdSolver::solve_paired(const Eigen::Matrix2Xd& b, Eigen::M
   } else {
     if (!impl_->paired_two_level) impl_->paired_two_level.emplace();
     run_cg(*impl_->paired_two_level, impl_->two_level->preconditioner());
+    report.coarse_level_age = impl_->coarse_age;
+    impl_->note_two_level_solve(report.iterations, settings_.two_level_rebuild_iteration_ratio);
   }
   report.solve_s = seconds_since(t0);
   return report;

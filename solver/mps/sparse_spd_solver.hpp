@@ -32,6 +32,14 @@ struct SpdSolverSettings {
   /// particles Jacobi-CG is ~15 % cheaper per step, from ~10k on the two-level method wins
   /// and keeps its iteration count flat; BENCHMARKS.md).
   int automatic_threshold_unknowns = 8000;
+  /// two_level_cg: the coarse level (aggregates, coarse matrix, its factor) is kept for up to this many
+  /// set_matrix calls, with the Jacobi part renewed at every call; 1 rebuilds it at every call. The
+  /// coarse set-up was 14 % of the step at 102k particles, and a coarse level 10 steps old needed as
+  /// many iterations in the shear channel as a fresh one (BENCHMARKS.md, 2026-12-23).
+  int two_level_coarse_reuse = 10;
+  /// ... but it is rebuilt at the next call once a solve needs more than this many times the
+  /// iterations of the solves made with it when it was fresh (the particles have left their aggregates).
+  double two_level_rebuild_iteration_ratio = 1.5;
   /// Whether set_aggregates() is needed for this method.
   [[nodiscard]] bool uses_aggregates() const {
     return method == SpdSolverMethod::two_level_cg || method == SpdSolverMethod::automatic;
@@ -42,6 +50,7 @@ struct SpdSolveReport {
   int iterations = 0;          ///< CG iterations (0 for CHOLMOD)
   double relative_residual = 0.0;
   double setup_s = 0.0;        ///< preconditioner / factorisation
+  int coarse_level_age = 0;    ///< two_level_cg: set_matrix calls since its coarse level was built (0: built for this matrix)
   double solve_s = 0.0;
 };
 

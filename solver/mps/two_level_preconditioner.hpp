@@ -35,8 +35,21 @@ public:
 
   template <typename MatrixType> TwoLevelPreconditioner& analyzePattern(const MatrixType&) { return *this; }
   template <typename MatrixType> TwoLevelPreconditioner& factorize(const MatrixType& a) { return compute(a); }
+  /// If set, the next compute() renews only the Jacobi part D^-1 and keeps the coarse level (the
+  /// aggregates and A_c of an earlier matrix of the same size). M^-1 = D^-1 + P A_c,old^-1 P^T stays
+  /// symmetric positive definite, so CG still converges to its tolerance; the coarse level only
+  /// weakens as the particles move away from the aggregates it was built on.
+  void keep_coarse_level(bool keep) { keep_coarse_ = keep; }
+  [[nodiscard]] Eigen::Index rows() const { return inverse_diagonal_.size(); }
+
   template <typename MatrixType> TwoLevelPreconditioner& compute(const MatrixType& a) {
     const auto n = a.rows();
+    if (keep_coarse_ && inverse_diagonal_.size() == n) {
+      for (Eigen::Index r = 0; r < a.outerSize(); ++r)
+        for (typename MatrixType::InnerIterator it(a, r); it; ++it)
+          if (it.row() == it.col()) inverse_diagonal_[it.row()] = 1.0 / it.value();
+      return *this;
+    }
     inverse_diagonal_.resize(n);
     const std::vector<int>& agg = *aggregate_of_;
     // Each row touches only a few aggregates: sum its entries per aggregate first, so the
@@ -108,6 +121,7 @@ public:
 private:
   std::shared_ptr<const std::vector<int>> aggregate_of_;
   int count_ = 0;
+  bool keep_coarse_ = false;
   Eigen::VectorXd inverse_diagonal_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   Eigen::ComputationInfo info_ = Eigen::Success;

@@ -1,5 +1,6 @@
 // The sparse building blocks: CSR assembly, the three SPD solvers, the implicit viscous
 // predictor's wall treatment and the pressure solver's null-space handling.
+#include "solver/common/error.hpp"
 #include "solver/mps/channel_lattice.hpp"
 #include "solver/mps/implicit_viscous_predictor.hpp"
 #include "solver/mps/neighbour_search.hpp"
@@ -95,6 +96,72 @@ TEST(SparseSpdSolver, AllMethodsAgreeOnViscousMatrix) {
     else EXPECT_LT((x - reference).norm() / reference.norm(), 1e-8) << to_string(m);
     std::printf("%s: %d iterations, residual %.2e\n", to_string(m).c_str(), r.iterations, r.relative_residual);
   }
+}
+
+TEST(SparseSpdSolver, TwoLevelCoarseLevelIsKeptOnScheduleAndRebuiltWhenItWeakens) {
+  const ImplicitViscousPredictor pred = predictor_on_small_channel();
+  const SparseMatrixRM& a = pred.matrix();
+  const auto n = a.rows();
+  std::vector<int> aggregates(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) aggregates[static_cast<std::size_t>(i)] = static_cast<int>(i / 16);
+  const int count = static_cast<int>((n + 15) / 16);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) b[i] = g(rng);
+  // A different matrix at every call (a growing diagonal shift), as the particles move.
+  std::vector<SparseMatrixRM> shifted;
+  for (int k = 0; k < 7; ++k) {
+    SparseMatrixRM m = a;
+    for (Eigen::Index i = 0; i < n; ++i) m.coeffRef(i, i) *= 1.0 + 0.2 * k;
+    shifted.push_back(m);
+  }
+
+  SpdSolverSettings every_third{SpdSolverMethod::two_level_cg, 1e-10, 5000};
+  every_third.two_level_coarse_reuse = 3;
+  every_third.two_level_rebuild_iteration_ratio = 1e9; // only the schedule
+  SparseSpdSolver solver(every_third);
+  for (int k = 0; k < 7; ++k) {
+    solver.set_aggregates(aggregates, count);
+    solver.set_matrix(shifted[static_cast<std::size_t>(k)]);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    const SpdSolveReport r = solver.solve(b, x);
+    EXPECT_EQ(r.coarse_level_age, k % 3) << "call " << k;
+    // A kept coarse level, with the Jacobi part of the current matrix, still solves the current matrix.
+    EXPECT_LT((b - shifted[static_cast<std::size_t>(k)] * x).norm() / b.norm(), 1e-9) << "call " << k;
+  }
+
+  // The early rebuild: a solve that needs more than ratio x the iterations of the fresh level's solves.
+  SpdSolverSettings adaptive{SpdSolverMethod::two_level_cg, 1e-10, 5000};
+  adaptive.two_level_coarse_reuse = 100;
+  adaptive.two_level_rebuild_iteration_ratio = 1.5;
+  SparseSpdSolver watched(adaptive);
+  Eigen::VectorXd exact;
+  {
+    SparseSpdSolver direct({SpdSolverMethod::cholmod, 1e-10, 5000});
+    direct.set_matrix(a);
+    direct.solve(b, exact);
+  }
+  auto call = [&](const Eigen::VectorXd& guess) {
+    watched.set_aggregates(aggregates, count);
+    watched.set_matrix(a);
+    Eigen::VectorXd x = guess;
+    return watched.solve(b, x);
+  };
+  const SpdSolveReport fresh = call(exact); // from the solution: at most a couple of iterations
+  EXPECT_EQ(fresh.coarse_level_age, 0);
+  const SpdSolveReport hard = call(Eigen::VectorXd::Zero(n));
+  EXPECT_EQ(hard.coarse_level_age, 1);
+  ASSERT_GT(hard.iterations, 1.5 * std::max(fresh.iterations, 1));
+  EXPECT_EQ(call(Eigen::VectorXd::Zero(n)).coarse_level_age, 0) << "rebuilt after the solve that weakened";
+  EXPECT_EQ(call(Eigen::VectorXd::Zero(n)).coarse_level_age, 1);
+
+  SpdSolverSettings bad = adaptive;
+  bad.two_level_coarse_reuse = 0;
+  EXPECT_THROW(SparseSpdSolver{bad}, rbc::InputError);
+  bad = adaptive;
+  bad.two_level_rebuild_iteration_ratio = 0.5;
+  EXPECT_THROW(SparseSpdSolver{bad}, rbc::InputError);
 }
 
 TEST(SparseSpdSolver, PairedSolveMatchesComponentSolves) {
