@@ -14,8 +14,9 @@ add_library(rbc_mps
   channel_flow.cpp)
 target_include_directories(rbc_mps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rbc_mps
-  PUBLIC Eigen3::Eigen rbc_common
-  PRIVATE rbc_build_flags SuiteSparse::SuiteSparse VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+  # SuiteSparse is public: two_level_preconditioner.hpp holds a CHOLMOD factor.
+  PUBLIC Eigen3::Eigen rbc_common SuiteSparse::SuiteSparse
+  PRIVATE rbc_build_flags VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
 rbc_add_gtest(test_mps_unit LABEL unit TIMEOUT 120
   SOURCES tests/test_kernel_operators.cpp tests/test_neighbour_search.cpp tests/test_vtk_output.cpp

@@ -55,17 +55,15 @@ public:
     const int* inner = a_->innerIndexPtr();
     const double* value = a_->valuePtr();
     const double* x = src.data();
+    // The two components as one two-lane packet (SSE2 / NEON through Eigen): each lane does the
+    // scalar multiply-add in the scalar order, so the sums are bit for bit those of a scalar loop,
+    // with half the instructions.
+    using Pair = Eigen::Array2d;
     for (int r = 0; r < m; ++r) {
-      double sx = 0.0;
-      double sy = 0.0;
-      for (int k = outer[r]; k < outer[r + 1]; ++k) {
-        const double v = value[k];
-        const int j = 2 * inner[k];
-        sx += v * x[j];
-        sy += v * x[j + 1];
-      }
-      dst.coeffRef(2 * r) += alpha * sx;
-      dst.coeffRef(2 * r + 1) += alpha * sy;
+      Pair s = Pair::Zero();
+      for (int k = outer[r]; k < outer[r + 1]; ++k) s += value[k] * Eigen::Map<const Pair>(x + 2 * inner[k]);
+      dst.coeffRef(2 * r) += alpha * s[0];
+      dst.coeffRef(2 * r + 1) += alpha * s[1];
     }
   }
 

@@ -267,55 +267,51 @@ int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int
 
 void SymmetricPairAssembler::reset(int n_unknowns) {
   diagonal_.assign(static_cast<std::size_t>(n_unknowns), 0.0);
+  off_diagonal_count_.assign(static_cast<std::size_t>(n_unknowns) + 1, 0);
   pairs_.clear();
 }
 
 void SymmetricPairAssembler::build(SparseMatrixRM& a) {
   const int n = static_cast<int>(diagonal_.size());
-  std::vector<int> count(static_cast<std::size_t>(n) + 1, 0);
-  for (int i = 0; i < n; ++i) count[static_cast<std::size_t>(i) + 1] = 1;
+  // First the off-diagonal entries, row by row in pair order (columns unsorted)...
+  unsorted_start_.resize(static_cast<std::size_t>(n) + 1);
+  unsorted_start_[0] = 0;
+  for (int i = 0; i < n; ++i)
+    unsorted_start_[static_cast<std::size_t>(i) + 1] = unsorted_start_[static_cast<std::size_t>(i)] + off_diagonal_count_[static_cast<std::size_t>(i) + 1];
+  const int off_nnz = unsorted_start_[static_cast<std::size_t>(n)];
+  unsorted_inner_.resize(static_cast<std::size_t>(off_nnz));
+  unsorted_values_.resize(static_cast<std::size_t>(off_nnz));
+  std::vector<int> fill(unsorted_start_.begin(), unsorted_start_.end() - 1);
   for (const auto& e : pairs_) {
-    ++count[static_cast<std::size_t>(e.i) + 1];
-    ++count[static_cast<std::size_t>(e.j) + 1];
+    auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(e.i)]++);
+    unsorted_inner_[k] = e.j;
+    unsorted_values_[k] = e.v;
+    k = static_cast<std::size_t>(fill[static_cast<std::size_t>(e.j)]++);
+    unsorted_inner_[k] = e.i;
+    unsorted_values_[k] = e.v;
   }
-  for (int i = 0; i < n; ++i) count[static_cast<std::size_t>(i) + 1] += count[static_cast<std::size_t>(i)];
-  const int nnz = count[static_cast<std::size_t>(n)];
+  // ... then sorted into `a` by transposing once: scattering the rows by column visits them in
+  // increasing order, so every row of the transpose comes out sorted, and the matrix is symmetric,
+  // so the transpose is the matrix itself. O(nnz), no per-row sort. When source row r comes up,
+  // row r of `a` holds exactly its columns below r: its diagonal goes in next, with no separate
+  // strided pass over the arrays (at 100k particles they are ~36 MB, and every pass counts).
   a.resize(n, n);
-  a.resizeNonZeros(nnz);
+  a.resizeNonZeros(off_nnz + n);
   int* outer = a.outerIndexPtr();
   int* inner = a.innerIndexPtr();
   double* values = a.valuePtr();
-  std::vector<int> fill(count.begin(), count.end() - 1);
-  for (int i = 0; i < n; ++i) {
-    outer[i] = count[static_cast<std::size_t>(i)];
-    const int k = fill[static_cast<std::size_t>(i)]++;
-    inner[k] = i;
-    values[k] = diagonal_[static_cast<std::size_t>(i)];
-  }
-  outer[n] = nnz;
-  for (const auto& e : pairs_) {
-    int k = fill[static_cast<std::size_t>(e.i)]++;
-    inner[k] = e.j;
-    values[k] = e.v;
-    k = fill[static_cast<std::size_t>(e.j)]++;
-    inner[k] = e.i;
-    values[k] = e.v;
-  }
-  // Sort the columns of each row by transposing once: scattering the unsorted rows by column
-  // visits rows in increasing order, so every row of the transpose comes out sorted. The
-  // matrix is symmetric, so the transpose is the matrix itself. O(nnz), no per-row sort.
-  sorted_inner_.resize(static_cast<std::size_t>(nnz));
-  sorted_values_.resize(static_cast<std::size_t>(nnz));
-  std::copy(count.begin(), count.end() - 1, fill.begin());
+  for (int i = 0; i <= n; ++i) outer[i] = unsorted_start_[static_cast<std::size_t>(i)] + i;
+  std::copy(outer, outer + n, fill.begin());
   for (int r = 0; r < n; ++r) {
-    for (int k = outer[r]; k < outer[r + 1]; ++k) {
-      const int dst = fill[static_cast<std::size_t>(inner[k])]++;
-      sorted_inner_[static_cast<std::size_t>(dst)] = r;
-      sorted_values_[static_cast<std::size_t>(dst)] = values[k];
+    const int d = fill[static_cast<std::size_t>(r)]++;
+    inner[d] = r;
+    values[d] = diagonal_[static_cast<std::size_t>(r)];
+    for (int k = unsorted_start_[static_cast<std::size_t>(r)]; k < unsorted_start_[static_cast<std::size_t>(r) + 1]; ++k) {
+      const int dst = fill[static_cast<std::size_t>(unsorted_inner_[static_cast<std::size_t>(k)])]++;
+      inner[dst] = r;
+      values[dst] = unsorted_values_[static_cast<std::size_t>(k)];
     }
   }
-  std::copy(sorted_inner_.begin(), sorted_inner_.end(), inner);
-  std::copy(sorted_values_.begin(), sorted_values_.end(), values);
 }
 
 } // namespace rbc::mps

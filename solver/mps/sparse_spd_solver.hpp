@@ -104,7 +104,11 @@ class SymmetricPairAssembler {
 public:
   void reset(int n_unknowns);
   void add_diagonal(int i, double v) { diagonal_[static_cast<std::size_t>(i)] += v; }
-  void add_pair(int i, int j, double off_diagonal) { pairs_.push_back({i, j, off_diagonal}); }
+  void add_pair(int i, int j, double off_diagonal) {
+    pairs_.push_back({i, j, off_diagonal});
+    ++off_diagonal_count_[static_cast<std::size_t>(i) + 1];
+    ++off_diagonal_count_[static_cast<std::size_t>(j) + 1];
+  }
   [[nodiscard]] double diagonal(int i) const { return diagonal_[static_cast<std::size_t>(i)]; }
   /// Writes the matrix into `a` (reusing its storage).
   void build(SparseMatrixRM& a);
@@ -113,8 +117,10 @@ private:
   struct Entry { int i; int j; double v; };
   std::vector<double> diagonal_;
   std::vector<Entry> pairs_;
-  std::vector<int> sorted_inner_;
-  std::vector<double> sorted_values_;
+  std::vector<int> off_diagonal_count_;  ///< of row r at r + 1, counted as the pairs come (no extra pass over them)
+  std::vector<int> unsorted_start_;
+  std::vector<int> unsorted_inner_;
+  std::vector<double> unsorted_values_;
 };
 
 } // namespace rbc::mps

@@ -7,10 +7,13 @@
 // iterations for on the pressure Poisson equation, so the iteration count stays flat as the
 // domain grows (aggregation-based two-level methods: e.g. Notay, ETNA 37:123, 2010; Vanek,
 // Mandel & Brezina, Computing 56:179, 1996 for the smoothed variant). The coarse matrix is
-// factorised with Eigen's SimplicialLDLT; a relative shift of 1e-10 on its diagonal keeps the
-// singular Neumann case factorisable (the residuals CG feeds it then have zero mean).
+// factorised with CHOLMOD's simplicial LDL^T in AMD order: its triangular solves, one per CG
+// iteration, took 0.16 ms at 6,400 coarse unknowns against 0.29 ms for Eigen's SimplicialLDLT
+// (BENCHMARKS.md, 2026-12-23); AMD only, since CHOLMOD's METIS ordering draws from the process's
+// rand() (solver/rbc/cholmod_analysis_lock.hpp). A relative shift of 1e-10 on the diagonal keeps
+// the singular Neumann case factorisable (the residuals CG feeds it then have zero mean).
+#include <Eigen/CholmodSupport>
 #include <Eigen/Core>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include <memory>
@@ -25,7 +28,10 @@ int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int
 
 class TwoLevelPreconditioner {
 public:
-  TwoLevelPreconditioner() = default;
+  TwoLevelPreconditioner() {
+    solver_.cholmod().nmethods = 1;
+    solver_.cholmod().method[0].ordering = CHOLMOD_AMD;
+  }
 
   /// Aggregate of each unknown in [0, count); must be set before compute().
   void set_aggregates(std::shared_ptr<const std::vector<int>> aggregate_of, int count) {
@@ -123,7 +129,7 @@ private:
   int count_ = 0;
   bool keep_coarse_ = false;
   Eigen::VectorXd inverse_diagonal_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   Eigen::ComputationInfo info_ = Eigen::Success;
 };
 

@@ -47,32 +47,39 @@ ImplicitViscousPredictor predictor_on_small_channel() {
 }
 } // namespace
 
-TEST(SymmetricPairAssembler, MatchesTriplets) {
+TEST(SymmetricPairAssembler, MatchesTripletsAndReusesItsStorage) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0.1, 1.0);
-  const int n = 40;
   SymmetricPairAssembler as;
-  as.reset(n);
-  std::vector<Eigen::Triplet<double>> t;
-  for (int i = 0; i < n; ++i) {
-    const double d = 10.0 + u(rng);
-    as.add_diagonal(i, d);
-    t.emplace_back(i, i, d);
-  }
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; j += 7) {
-      const double v = -u(rng);
-      as.add_pair(j, i, v);  // either order
-      t.emplace_back(i, j, v);
-      t.emplace_back(j, i, v);
+  SparseMatrixRM a;
+  // A second, smaller build into the same assembler and matrix must not see the first's pairs or
+  // counts; with stride 13 some rows get no pair at all (diagonal only).
+  for (const auto& [n, stride] : {std::pair{40, 7}, std::pair{25, 13}}) {
+    as.reset(n);
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i < n; ++i) {
+      const double d = 10.0 + u(rng);
+      as.add_diagonal(i, d);
+      t.emplace_back(i, i, d);
     }
-  SparseMatrixRM a, b(n, n);
-  as.build(a);
-  b.setFromTriplets(t.begin(), t.end());
-  EXPECT_NEAR((Eigen::MatrixXd(a) - Eigen::MatrixXd(b)).norm(), 0.0, 1e-14);
-  for (int r = 0; r < n; ++r)
-    for (int k = a.outerIndexPtr()[r] + 1; k < a.outerIndexPtr()[r + 1]; ++k)
-      EXPECT_LT(a.innerIndexPtr()[k - 1], a.innerIndexPtr()[k]);
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; j += stride) {
+        const double v = -u(rng);
+        as.add_pair(j, i, v);  // either order
+        t.emplace_back(i, j, v);
+        t.emplace_back(j, i, v);
+      }
+    SparseMatrixRM b(n, n);
+    as.build(a);
+    b.setFromTriplets(t.begin(), t.end());
+    ASSERT_EQ(a.rows(), n);
+    ASSERT_TRUE(a.isCompressed());
+    ASSERT_EQ(a.nonZeros(), b.nonZeros());
+    EXPECT_EQ((Eigen::MatrixXd(a) - Eigen::MatrixXd(b)).cwiseAbs().maxCoeff(), 0.0) << "n = " << n;
+    for (int r = 0; r < n; ++r)
+      for (int k = a.outerIndexPtr()[r] + 1; k < a.outerIndexPtr()[r + 1]; ++k)
+        EXPECT_LT(a.innerIndexPtr()[k - 1], a.innerIndexPtr()[k]) << "row " << r << " of n = " << n;
+  }
 }
 
 TEST(SparseSpdSolver, AllMethodsAgreeOnViscousMatrix) {
@@ -178,9 +185,10 @@ TEST(SparseSpdSolver, PairedSolveMatchesComponentSolves) {
   const Eigen::Map<const Eigen::VectorXd> bv(b.data(), 2 * m);
   const Eigen::VectorXd product = op * bv;
   const Eigen::Map<const Eigen::Matrix2Xd> paired(product.data(), 2, m);
+  // Bit for bit: each component's sum runs over the row's entries in the order of Eigen's product.
   for (int c = 0; c < 2; ++c) {
     const Eigen::VectorXd expected = a * b.row(c).transpose();
-    EXPECT_LT((paired.row(c).transpose() - expected).norm() / expected.norm(), 1e-14) << "component " << c;
+    EXPECT_EQ((paired.row(c).transpose() - expected).cwiseAbs().maxCoeff(), 0.0) << "component " << c;
   }
 
   Eigen::Matrix2Xd reference(2, m);
