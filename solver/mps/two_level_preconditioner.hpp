@@ -91,6 +91,8 @@ public:
     return *this;
   }
 
+  /// solve() and solve_interleaved() are const but write to the factor's CHOLMOD workspace (its
+  /// cholmod_common): one object must not be used by two threads at once.
   template <typename Rhs> Eigen::VectorXd solve(const Rhs& r) const {
     const std::vector<int>& agg = *aggregate_of_;
     Eigen::VectorXd restricted = Eigen::VectorXd::Zero(count_);

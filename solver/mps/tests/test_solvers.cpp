@@ -53,8 +53,10 @@ TEST(SymmetricPairAssembler, MatchesTripletsAndReusesItsStorage) {
   SymmetricPairAssembler as;
   SparseMatrixRM a;
   // A second, smaller build into the same assembler and matrix must not see the first's pairs or
-  // counts; with stride 13 some rows get no pair at all (diagonal only).
-  for (const auto& [n, stride] : {std::pair{40, 7}, std::pair{25, 13}}) {
+  // counts. Its pairs (i, i + 2) for i = 0, 5, 10, ... leave rows 1, 3, 4, 6, ... with their diagonal only.
+  struct Case { int n, row_step, first_offset, stride; };
+  for (const Case& c : {Case{40, 1, 1, 7}, Case{25, 5, 2, 1000}}) {
+    const int n = c.n;
     as.reset(n);
     std::vector<Eigen::Triplet<double>> t;
     for (int i = 0; i < n; ++i) {
@@ -62,8 +64,8 @@ TEST(SymmetricPairAssembler, MatchesTripletsAndReusesItsStorage) {
       as.add_diagonal(i, d);
       t.emplace_back(i, i, d);
     }
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; j += stride) {
+    for (int i = 0; i < n; i += c.row_step)
+      for (int j = i + c.first_offset; j < n; j += c.stride) {
         const double v = -u(rng);
         as.add_pair(j, i, v);  // either order
         t.emplace_back(i, j, v);
@@ -79,6 +81,11 @@ TEST(SymmetricPairAssembler, MatchesTripletsAndReusesItsStorage) {
     for (int r = 0; r < n; ++r)
       for (int k = a.outerIndexPtr()[r] + 1; k < a.outerIndexPtr()[r + 1]; ++k)
         EXPECT_LT(a.innerIndexPtr()[k - 1], a.innerIndexPtr()[k]) << "row " << r << " of n = " << n;
+    int diagonal_only = 0;
+    for (int r = 0; r < n; ++r) diagonal_only += a.outerIndexPtr()[r + 1] - a.outerIndexPtr()[r] == 1;
+    if (c.row_step > 1) {
+      EXPECT_GT(diagonal_only, 0) << "the case meant to have rows without a pair has none";
+    }
   }
 }
 
