@@ -5,6 +5,7 @@ add_library(rbc_coupled
   cell_measurement.cpp
   cell_placement.cpp
   implicit_springs.cpp
+  velocity_block_factor.cpp
   block_preconditioner.cpp
   background_factorisation.cpp
   coupled_step.cpp

@@ -12,14 +12,12 @@ namespace rbc::coupled {
 using Sparse = Eigen::SparseMatrix<double>;
 
 struct BlockTriangularPreconditioner::Factors {
-  Eigen::CholmodSimplicialLLT<Sparse, Eigen::Lower> velocity; ///< A
-  Eigen::CholmodSimplicialLLT<Sparse, Eigen::Lower> schur;    ///< S^
-  Sparse gradient;                                            ///< B^T (velocity rows, pressure columns)
+  VelocityBlockFactor velocity;                            ///< A
+  Eigen::CholmodSimplicialLLT<Sparse, Eigen::Lower> schur; ///< S^
+  Sparse gradient;                                         ///< B^T (velocity rows, pressure columns)
   explicit Factors(FactorOrdering ordering) {
-    for (auto* c : {&velocity.cholmod(), &schur.cholmod()}) {
-      c->nmethods = 1;
-      c->method[0].ordering = ordering == FactorOrdering::amd ? CHOLMOD_AMD : CHOLMOD_METIS;
-    }
+    schur.cholmod().nmethods = 1;
+    schur.cholmod().method[0].ordering = ordering == FactorOrdering::amd ? CHOLMOD_AMD : CHOLMOD_METIS;
   }
 };
 
@@ -30,7 +28,8 @@ BlockTriangularPreconditioner&
 BlockTriangularPreconditioner::operator=(BlockTriangularPreconditioner&&) noexcept = default;
 
 void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, double schur_beta,
-                                            int uniform_pressure_rows, FactorOrdering ordering) {
+                                            int uniform_pressure_rows, FactorOrdering ordering,
+                                            VelocityFactorKind velocity) {
   ensure_numerics(velocity_rows > 0 && velocity_rows < m.rows() && m.rows() == m.cols(),
                   "block preconditioner: ", velocity_rows, " velocity rows of a ", m.rows(), " x ", m.cols(),
                   " matrix");
@@ -49,14 +48,11 @@ void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, 
     for (Sparse::InnerIterator it(f->gradient, col); it; ++it) lumped(col) += it.value() * it.value() * inv_diag_a(it.row());
   for (Eigen::Index k = 0; k < np; ++k) schur.coeffRef(k, k) += schur_beta * lumped(k);
 
+  f->velocity.compute(a, velocity, ordering);
   {
     const std::lock_guard<std::mutex> lock(cholmod_analysis_mutex());
-    f->velocity.analyzePattern(a);
     f->schur.analyzePattern(schur);
   }
-  f->velocity.factorize(a);
-  ensure_numerics(f->velocity.info() == Eigen::Success, "block preconditioner: the velocity block is not positive "
-                  "definite (CHOLMOD status ", f->velocity.cholmod().status, ", ", nv, " unknowns)");
   f->schur.factorize(schur);
   ensure_numerics(f->schur.info() == Eigen::Success, "block preconditioner: the Schur approximation is not positive "
                   "definite (CHOLMOD status ", f->schur.cholmod().status, ", ", np, " unknowns)");

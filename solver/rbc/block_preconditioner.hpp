@@ -24,18 +24,13 @@
 // per application. This is deflation of a known near-null vector (Nicolaides, SIAM J. Numer.
 // Anal. 24:355, 1987; Frank & Vuik, SIAM J. Sci. Comput. 23:442, 2001) applied to the Schur
 // approximation.
+#include "solver/rbc/velocity_block_factor.hpp"
+
 #include <Eigen/Sparse>
 
 #include <memory>
 
 namespace rbc::coupled {
-
-/// Fill-reducing ordering of the two factors. On the canonical matrix (4,980 velocity unknowns)
-/// both give the same factor and solve costs, and AMD's analysis takes 3.4 ms against METIS's 31
-/// (1.6 against 10.6 for S^). At x4 particles (19,904) AMD's analysis and factor together are still
-/// cheaper (380 against 421 ms), but METIS's solve is 7 % faster, which outweighs that over a kept
-/// factor's ~290 applications: solver/rbc/BENCHMARKS.md.
-enum class FactorOrdering { metis, amd };
 
 class BlockTriangularPreconditioner {
 public:
@@ -49,9 +44,11 @@ public:
   /// pressures whose uniform mode is deflated (any further unknown, the area multiplier, is left
   /// out of it); the mode is left undeflated if v^T S v is not positive, or below 1e-12 v^T S^ v
   /// (possible only for the non-symmetric gradient variants, or without a gauge compressibility).
-  /// Throws NumericalError if either factorisation fails.
+  /// `velocity` chooses how A is factorised (velocity_block_factor.hpp). Throws NumericalError if
+  /// either factorisation fails.
   void compute(const Eigen::SparseMatrix<double>& m, int velocity_rows, double schur_beta,
-               int uniform_pressure_rows = 0, FactorOrdering ordering = FactorOrdering::metis);
+               int uniform_pressure_rows = 0, FactorOrdering ordering = FactorOrdering::metis,
+               VelocityFactorKind velocity = VelocityFactorKind::vector);
 
   /// P^-1 r.
   [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& r) const;

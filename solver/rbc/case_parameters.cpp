@@ -139,6 +139,14 @@ std::vector<KeyInfo> make_table() {
                       "factor; at x4 particles METIS's 7 % faster solve outweighs that) or \"metis\" (the archived runs' "
                       "solver): solver/rbc/BENCHMARKS.md"});
   t.back().unhashed_value = "\"metis\""; // added on 2026-12-22, after the archived runs' checkpoints
+  t.push_back(KeyInfo{"block_velocity_factor", "-", KeyKind::text, &P::block_velocity_factor, 0, 0, false,
+                      {"vector", "scalar"}, {}, true,
+                      "velocity-block factor of coupled_preconditioner = \"block_triangular\": \"vector\" (one sparse "
+                      "LL^T of the whole block, both components) or \"scalar\" (one LL^T of the scalar viscous operator "
+                      "that x and y share, for both at once, and the membrane particles, whose springs couple x and y, "
+                      "eliminated through a dense Schur complement: the same solve to roundoff, ~30 % cheaper to make "
+                      "and to apply; velocity_block_factor.hpp). \"vector\" is the archived runs' solver"});
+  t.back().unhashed_value = "\"vector\""; // added on 2026-12-24, after the archived runs' checkpoints
   t.push_back(KeyInfo{"coupled_gmres", "-", KeyKind::text, &P::coupled_gmres, 0, 0, false,
                       {"right_preconditioned", "left_preconditioned"}, {}, true,
                       "GMRES of the coupled solve: \"right_preconditioned\" (Eigen's DGMRES without deflated "

@@ -46,6 +46,7 @@ struct CaseParameters {
   double schur_beta = 3.0;                                 ///< scale of the lumped Schur approximation
   bool deflate_uniform_pressure = true;                    ///< correct the Schur approximation's uniform mode
   std::string block_factor_ordering = "amd";               ///< fill-reducing ordering of its two factors
+  std::string block_velocity_factor = "vector";            ///< how its velocity-block factor treats x and y
   std::string coupled_gmres = "right_preconditioned";      ///< GMRES variant of the coupled solve
   double coupled_gmres_tolerance = 1e-11;                  ///< GMRES stop (true or preconditioned residual)
   bool area_constraint = true;

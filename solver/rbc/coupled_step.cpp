@@ -512,7 +512,8 @@ std::unique_ptr<BlockTriangularPreconditioner> CoupledStep::factorise_block(cons
   auto block = std::make_unique<BlockTriangularPreconditioner>();
   const int particle_pressures = (area_index_ >= 0 ? area_index_ : unknowns_) - velocity_rows_;
   block->compute(flipped, velocity_rows_, p_.schur_beta, p_.deflate_uniform_pressure ? particle_pressures : 0,
-                 p_.block_factor_ordering == "amd" ? FactorOrdering::amd : FactorOrdering::metis);
+                 p_.block_factor_ordering == "amd" ? FactorOrdering::amd : FactorOrdering::metis,
+                 p_.block_velocity_factor == "scalar" ? VelocityFactorKind::scalar : VelocityFactorKind::vector);
   return block;
 }
 

@@ -2,7 +2,8 @@
 // the two pressure gradients act on a uniform pressure as documented, the preconditioner's
 // solve() inverts P = [A B^T; 0 -S^] exactly, GMRES with it reaches the direct solution of a real
 // coupled system, the right-preconditioned GMRES of the step stops on the true residual, and bad
-// input is an error, not a crash.
+// input is an error, not a crash; the velocity block factorised for x and y at once solves as the
+// whole-block factor does.
 #include "solver/common/error.hpp"
 #include "solver/rbc/block_preconditioner.hpp"
 #include "solver/rbc/cell_placement.hpp"
@@ -374,4 +375,114 @@ TEST(BlockTriangularPreconditioner, RefusesAVelocityBlockThatDoesNotFit) {
   // A velocity block that is not positive definite (its sign flipped) is reported, not used.
   Sparse flipped = -m;
   EXPECT_THROW(pre.compute(flipped, nv, 3.0), rbc::NumericalError);
+}
+
+// ---- The velocity block's two factorisations (velocity_block_factor.hpp). ----
+namespace {
+/// An SPD matrix with two unknowns per particle: a shifted 1-D Laplacian over `particles`, the
+/// same for x and y, plus `xy` coupling x and y of every `coupled_every`-th particle (0: none).
+Sparse scalar_times_identity(int particles, double xy = 0.0, int coupled_every = 0) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int k = 0; k < particles; ++k)
+    for (int c = 0; c < 2; ++c) {
+      t.emplace_back(2 * k + c, 2 * k + c, 2.5);
+      if (k + 1 < particles) {
+        t.emplace_back(2 * k + c, 2 * (k + 1) + c, -1.0);
+        t.emplace_back(2 * (k + 1) + c, 2 * k + c, -1.0);
+      }
+    }
+  if (coupled_every > 0)
+    for (int k = 0; k < particles; k += coupled_every) {
+      t.emplace_back(2 * k, 2 * k + 1, xy);
+      t.emplace_back(2 * k + 1, 2 * k, xy);
+    }
+  Sparse a(2 * particles, 2 * particles);
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
+}
+
+double relative_residual_of(const VelocityBlockFactor& f, const Sparse& a, const Eigen::VectorXd& r) {
+  return (a * f.solve(r) - r).norm() / r.norm();
+}
+} // namespace
+
+TEST(VelocityBlockFactor, ScalarSolvesTheCoupledVelocityBlockAsTheVectorFactorDoes) {
+  std::vector<bool> membrane_rows;
+  const auto [m, nv] = coupled_system({}, Eigen::Vector2d::Zero(), &membrane_rows);
+  const Sparse a = m.topLeftCorner(nv, nv);
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(nv, -3.0, 5.0).array().cos();
+  VelocityBlockFactor vector, scalar;
+  vector.compute(a, VelocityFactorKind::vector, FactorOrdering::amd);
+  scalar.compute(a, VelocityFactorKind::scalar, FactorOrdering::amd);
+  // The coupled set is the membrane: its spring Hessian is what couples x and y.
+  const auto membrane_particles = std::count(membrane_rows.begin(), membrane_rows.end(), true) / 2;
+  EXPECT_EQ(vector.coupled_particles(), -1);
+  EXPECT_EQ(scalar.coupled_particles(), membrane_particles);
+  EXPECT_GT(membrane_particles, 0);
+  // Roundoff of either: the vector factor's own residual is ~2e-12 on this block.
+  const double vector_residual = relative_residual_of(vector, a, r);
+  EXPECT_LT(vector_residual, 1e-10);
+  EXPECT_LT(relative_residual_of(scalar, a, r), 2 * vector_residual);
+  EXPECT_LT((scalar.solve(r) - vector.solve(r)).norm(), 1e-11 * vector.solve(r).norm());
+}
+
+TEST(VelocityBlockFactor, BlockPreconditionerGivesTheSameSolveWithEither) {
+  const auto [m, nv] = coupled_system();
+  const auto uniform_rows = static_cast<int>(m.rows() - nv - 1); // the last unknown is the area multiplier
+  BlockTriangularPreconditioner vector, scalar;
+  vector.compute(m, nv, 3.0, uniform_rows, FactorOrdering::amd, VelocityFactorKind::vector);
+  scalar.compute(m, nv, 3.0, uniform_rows, FactorOrdering::amd, VelocityFactorKind::scalar);
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(m.rows(), 1.0, -2.0).array().sin();
+  EXPECT_LT((scalar.solve(r) - vector.solve(r)).norm(), 1e-11 * vector.solve(r).norm());
+  EXPECT_NEAR(scalar.uniform_pressure_eigenvalue(), vector.uniform_pressure_eigenvalue(),
+              1e-10 * vector.uniform_pressure_eigenvalue());
+}
+
+TEST(VelocityBlockFactor, WithoutXyCouplingNoParticleIsLeftToTheSchurComplement) {
+  const Sparse a = scalar_times_identity(300);
+  VelocityBlockFactor f;
+  f.compute(a, VelocityFactorKind::scalar, FactorOrdering::amd);
+  EXPECT_EQ(f.coupled_particles(), 0);
+  EXPECT_LT(relative_residual_of(f, a, Eigen::VectorXd::LinSpaced(600, 0.0, 1.0)), 1e-13);
+}
+
+TEST(VelocityBlockFactor, ComponentsThatDifferAreCoupledToo) {
+  // y differs from x on one particle's diagonal only: that particle, not its neighbours, is coupled.
+  Sparse a = scalar_times_identity(50);
+  a.coeffRef(2 * 7 + 1, 2 * 7 + 1) += 0.5;
+  VelocityBlockFactor f;
+  f.compute(a, VelocityFactorKind::scalar, FactorOrdering::metis);
+  EXPECT_EQ(f.coupled_particles(), 1);
+  EXPECT_LT(relative_residual_of(f, a, Eigen::VectorXd::LinSpaced(100, -1.0, 1.0)), 1e-13);
+}
+
+TEST(VelocityBlockFactor, TooLargeACoupledSetFactorisesTheWholeBlock) {
+  const int limit = VelocityBlockFactor::max_coupled_particles;
+  const Sparse within = scalar_times_identity(2 * limit, 0.3, 2);     // limit coupled particles
+  const Sparse beyond = scalar_times_identity(2 * limit + 4, 0.3, 2); // limit + 2
+  VelocityBlockFactor f, g;
+  f.compute(within, VelocityFactorKind::scalar, FactorOrdering::amd);
+  g.compute(beyond, VelocityFactorKind::scalar, FactorOrdering::amd);
+  EXPECT_EQ(f.coupled_particles(), limit);
+  EXPECT_EQ(g.coupled_particles(), -1);
+  EXPECT_LT(relative_residual_of(f, within, Eigen::VectorXd::Ones(within.rows())), 1e-12);
+  EXPECT_LT(relative_residual_of(g, beyond, Eigen::VectorXd::Ones(beyond.rows())), 1e-12);
+}
+
+TEST(VelocityBlockFactor, RefusesWhatItCannotFactorise) {
+  VelocityBlockFactor f;
+  const Sparse a = scalar_times_identity(20, 0.3, 5);
+  for (auto kind : {VelocityFactorKind::vector, VelocityFactorKind::scalar}) {
+    try {
+      f.compute(-a, kind, FactorOrdering::amd);
+      ADD_FAILURE() << "a negative definite block was factorised";
+    } catch (const rbc::NumericalError& e) {
+      EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
+    }
+  }
+  // Positive definite where x and y share the operator, not in the 2 x 2 block of the coupled set.
+  Sparse schur_fails = scalar_times_identity(20);
+  schur_fails.coeffRef(0, 1) = schur_fails.coeffRef(1, 0) = 10.0;
+  EXPECT_THROW(f.compute(schur_fails, VelocityFactorKind::scalar, FactorOrdering::amd), rbc::NumericalError);
+  EXPECT_THROW(f.compute(Sparse(5, 5), VelocityFactorKind::scalar, FactorOrdering::amd), rbc::NumericalError);
 }
