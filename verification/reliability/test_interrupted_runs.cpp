@@ -51,19 +51,22 @@ const fs::path reference_dir = root / "reference";
 /// 30 steps of gamma_t 0.025 reach end_gamma_t = 0.75; checkpoints every 4 steps.
 /// `factors`: how the preconditioner's factors are renewed (every 2 steps on the solver's thread, or
 /// background_refactor_every_steps=2).
+/// `factors`: the solver keys of the run, "key=value" pairs separated by spaces.
 std::vector<std::string> case_args(const fs::path& out, const std::string& end_gamma_t = "0.75",
                                    const std::string& factors = "refactor_every_steps=2") {
-  return {RBC_RUN,
-          "--shape", RBC_SHAPE,
-          "--set", "channel_length_m=1e-5",
-          "--set", "channel_height_m=8e-6",
-          "--set", "dt_max_s=1e-5",
-          "--set", factors,
-          "--set", "checkpoint_every_gamma_t=0.1",
-          "--set", "output_every_gamma_t=0.1",
-          "--set", "end_gamma_t=" + end_gamma_t,
-          "--set", "progress_every_s=1000",
-          "--out", out.string()};
+  std::vector<std::string> a{RBC_RUN,
+                             "--shape", RBC_SHAPE,
+                             "--set", "channel_length_m=1e-5",
+                             "--set", "channel_height_m=8e-6",
+                             "--set", "dt_max_s=1e-5",
+                             "--set", "checkpoint_every_gamma_t=0.1",
+                             "--set", "output_every_gamma_t=0.1",
+                             "--set", "end_gamma_t=" + end_gamma_t,
+                             "--set", "progress_every_s=1000",
+                             "--out", out.string()};
+  std::istringstream sets(factors);
+  for (std::string set; sets >> set;) a.insert(a.end(), {"--set", set});
+  return a;
 }
 
 std::vector<std::string> restart_args(const fs::path& dir, const std::string& end_gamma_t = "0.75",
@@ -509,7 +512,9 @@ class ContinuedRun : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ContinuedRun, FromTheFinalCheckpointIsTheLongerRun) {
   const std::string factors = GetParam();
-  const fs::path dir = fresh_dir("continued_" + factors.substr(0, factors.find('=')));
+  std::string name = factors;
+  std::replace_if(name.begin(), name.end(), [](char c) { return c == '=' || c == ' '; }, '_');
+  const fs::path dir = fresh_dir("continued_" + name);
   const fs::path log = dir.parent_path() / (dir.filename().string() + ".log");
   fs::remove(log);
   // 31 steps of gamma_t 0.025: step 31 renews no factors (every 2 steps, or every 10 with ldlt).
@@ -524,11 +529,14 @@ TEST_P(ContinuedRun, FromTheFinalCheckpointIsTheLongerRun) {
 
 INSTANTIATE_TEST_SUITE_P(Factors, ContinuedRun,
                          ::testing::Values("refactor_every_steps=2", "background_refactor_every_steps=2",
-                                           "coupled_preconditioner=ldlt"),
+                                           "coupled_preconditioner=ldlt",
+                                           "background_refactor_every_steps=2 block_velocity_factor=scalar"),
                          [](const auto& info) {
-                           return info.param[0] == 'r'   ? std::string("OnTheSolversThread")
-                                  : info.param[0] == 'b' ? std::string("InTheBackground")
-                                                         : std::string("LdltFactor");
+                           const std::string& p = info.param;
+                           if (p.find("scalar") != std::string::npos) return std::string("ScalarVelocityFactorInTheBackground");
+                           return p[0] == 'r'   ? std::string("OnTheSolversThread")
+                                  : p[0] == 'b' ? std::string("InTheBackground")
+                                                : std::string("LdltFactor");
                          });
 
 // ---- Numerical health: injected faults stop the run with a diagnostic (exit 3) and readable output ----
