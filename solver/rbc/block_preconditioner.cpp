@@ -80,6 +80,10 @@ void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, 
   velocity_rows_ = velocity_rows;
 }
 
+int BlockTriangularPreconditioner::velocity_coupled_particles() const {
+  return f_ ? f_->velocity.coupled_particles() : -1;
+}
+
 Eigen::VectorXd BlockTriangularPreconditioner::solve(const Eigen::VectorXd& r) const {
   // P [x; y] = [f; g]:  -S^ y = g,  A x = f - B^T y.
   const Eigen::Index nv = velocity_rows_, np = rows_ - velocity_rows_;

@@ -55,6 +55,10 @@ public:
 
   [[nodiscard]] Eigen::Index rows() const { return rows_; }
 
+  /// Particles the velocity block's factor left to its dense Schur complement
+  /// (VelocityBlockFactor::coupled_particles; -1 before a factorisation).
+  [[nodiscard]] int velocity_coupled_particles() const;
+
   /// lambda = v^T S v / v^T S^ v of the deflated uniform pressure mode (0 if not deflated).
   [[nodiscard]] double uniform_pressure_eigenvalue() const { return lambda_; }
 

@@ -19,6 +19,13 @@ KeyInfo real(std::string name, std::string unit, double P::*m, double min, doubl
             affects_state, std::move(description)};
   return k;
 }
+/// A text key of the solver that a run's state depends on, one of `choices`; `unhashed` as in KeyInfo.
+KeyInfo solver_choice(std::string name, std::string P::*m, std::vector<std::string> choices, std::string description,
+                      std::string unhashed) {
+  KeyInfo k{std::move(name), "-", KeyKind::text, m, 0, 0, false, std::move(choices), {}, true, std::move(description)};
+  k.unhashed_value = std::move(unhashed);
+  return k;
+}
 KeyInfo integer(std::string name, std::string unit, long P::*m, double min, double max,
                 std::string description, bool affects_state = true) {
   return KeyInfo{std::move(name), std::move(unit), KeyKind::integer, m, min, max, false, {}, {},
@@ -132,30 +139,30 @@ std::vector<KeyInfo> make_table() {
                       "velocity-block solve per factorisation: 20 % fewer GMRES iterations in the canonical case. "
                       "It changes the iterates, not the system solved; false is the archived runs' solver"});
   t.back().unhashed_value = "false"; // added on 2026-12-22, after the archived runs' checkpoints
-  t.push_back(KeyInfo{"block_factor_ordering", "-", KeyKind::text, &P::block_factor_ordering, 0, 0, false,
-                      {"amd", "metis"}, {}, true,
-                      "fill-reducing ordering of the velocity-block and Schur factors of coupled_preconditioner = "
-                      "\"block_triangular\": \"amd\" (analysis 9x cheaper than METIS's at the paper's resolution, same "
-                      "factor; at x4 particles METIS's 7 % faster solve outweighs that) or \"metis\" (the archived runs' "
-                      "solver): solver/rbc/BENCHMARKS.md"});
-  t.back().unhashed_value = "\"metis\""; // added on 2026-12-22, after the archived runs' checkpoints
-  t.push_back(KeyInfo{"block_velocity_factor", "-", KeyKind::text, &P::block_velocity_factor, 0, 0, false,
-                      {"vector", "scalar"}, {}, true,
-                      "velocity-block factor of coupled_preconditioner = \"block_triangular\": \"vector\" (one sparse "
-                      "LL^T of the whole block, both components) or \"scalar\" (one LL^T of the scalar viscous operator "
-                      "that x and y share, for both at once, and the membrane particles, whose springs couple x and y, "
-                      "eliminated through a dense Schur complement: the same solve to roundoff, ~30 % cheaper to make "
-                      "and to apply; velocity_block_factor.hpp). \"vector\" is the archived runs' solver"});
-  t.back().unhashed_value = "\"vector\""; // added on 2026-12-24, after the archived runs' checkpoints
-  t.push_back(KeyInfo{"coupled_gmres", "-", KeyKind::text, &P::coupled_gmres, 0, 0, false,
-                      {"right_preconditioned", "left_preconditioned"}, {}, true,
-                      "GMRES of the coupled solve: \"right_preconditioned\" (Eigen's DGMRES without deflated "
-                      "restarts, started from the step's initial velocities and pressures; it stops on the true "
-                      "residual, ||b - M x|| <= coupled_gmres_tolerance ||b||) or \"left_preconditioned\" (Eigen's "
-                      "GMRES from zero, stopping on ||P^-1 r|| <= tol ||P^-1 b||; the archived runs' solver). In the "
-                      "canonical case the right-preconditioned one needs 12 % fewer preconditioner applications "
-                      "and leaves a true residual 13x smaller on average: solver/rbc/BENCHMARKS.md"});
-  t.back().unhashed_value = "\"left_preconditioned\""; // added on 2026-12-22, after the archived runs' checkpoints
+  // The unhashed values: these keys were added after the archived runs' checkpoints (2026-12-22, -22, -24).
+  t.push_back(solver_choice("block_factor_ordering", &P::block_factor_ordering, {"amd", "metis"},
+                            "fill-reducing ordering of the velocity-block and Schur factors of coupled_preconditioner = "
+                            "\"block_triangular\": \"amd\" (analysis 9x cheaper than METIS's at the paper's resolution, "
+                            "same factor; at x4 particles METIS's 7 % faster solve outweighs that) or \"metis\" (the "
+                            "archived runs' solver): solver/rbc/BENCHMARKS.md",
+                            "\"metis\""));
+  t.push_back(solver_choice("block_velocity_factor", &P::block_velocity_factor, {"vector", "scalar"},
+                            "velocity-block factor of coupled_preconditioner = \"block_triangular\": \"vector\" (one "
+                            "sparse LL^T of the whole block, both components) or \"scalar\" (one LL^T of the scalar "
+                            "viscous operator that x and y share, for both at once, and the membrane particles, whose "
+                            "springs couple x and y, eliminated through a dense Schur complement: the same solve to "
+                            "roundoff, 37 % cheaper to make and 12 % to apply in the canonical case; "
+                            "velocity_block_factor.hpp). \"vector\" is the archived runs' solver",
+                            "\"vector\""));
+  t.push_back(solver_choice("coupled_gmres", &P::coupled_gmres, {"right_preconditioned", "left_preconditioned"},
+                            "GMRES of the coupled solve: \"right_preconditioned\" (Eigen's DGMRES without deflated "
+                            "restarts, started from the step's initial velocities and pressures; it stops on the true "
+                            "residual, ||b - M x|| <= coupled_gmres_tolerance ||b||) or \"left_preconditioned\" "
+                            "(Eigen's GMRES from zero, stopping on ||P^-1 r|| <= tol ||P^-1 b||; the archived runs' "
+                            "solver). In the canonical case the right-preconditioned one needs 12 % fewer "
+                            "preconditioner applications and leaves a true residual 13x smaller on average: "
+                            "solver/rbc/BENCHMARKS.md",
+                            "\"left_preconditioned\""));
   t.push_back(real("coupled_gmres_tolerance", "1", &P::coupled_gmres_tolerance, 0.0, 1e-6, true,
                    "relative tolerance of the coupled velocity-pressure solve's GMRES (coupled_gmres): on the true "
                    "residual with \"right_preconditioned\", on the preconditioned one with \"left_preconditioned\"; "

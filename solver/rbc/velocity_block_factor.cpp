@@ -74,19 +74,19 @@ VelocityBlockFactor::VelocityBlockFactor(VelocityBlockFactor&&) noexcept = defau
 VelocityBlockFactor& VelocityBlockFactor::operator=(VelocityBlockFactor&&) noexcept = default;
 
 void VelocityBlockFactor::compute(const Sparse& a, VelocityFactorKind kind, FactorOrdering ordering) {
-  ensure_numerics(a.rows() == a.cols() && a.rows() % 2 == 0, "velocity block: a ", a.rows(), " x ", a.cols(),
-                  " matrix is not square with two unknowns per particle");
+  ensure_numerics(a.rows() > 0 && a.rows() == a.cols() && a.rows() % 2 == 0, "velocity block: a ", a.rows(), " x ",
+                  a.cols(), " matrix is not square with two unknowns per particle");
   auto f = std::make_unique<Impl>();
   std::vector<char> mark;
   if (kind == VelocityFactorKind::scalar) mark = coupled_set(a);
   const auto coupled_count = static_cast<long>(std::count(mark.begin(), mark.end(), 1));
-  if (kind == VelocityFactorKind::vector || coupled_count > max_coupled_particles) {
+  const Eigen::Index particles = a.cols() / 2;
+  if (kind == VelocityFactorKind::vector || coupled_count > max_coupled_particles || coupled_count == particles) {
     factorise(f->factor, a, ordering, "the velocity block");
     impl_ = std::move(f);
     return;
   }
   f->scalar = true;
-  const Eigen::Index particles = a.cols() / 2;
   std::vector<int> position(static_cast<std::size_t>(particles)); // row in A_ff, or in the coupled set
   for (Eigen::Index k = 0; k < particles; ++k) {
     auto& list = mark[static_cast<std::size_t>(k)] ? f->coupled : f->uncoupled;
@@ -94,8 +94,10 @@ void VelocityBlockFactor::compute(const Sparse& a, VelocityFactorKind kind, Fact
     list.push_back(static_cast<int>(k));
   }
   const auto nf = static_cast<Eigen::Index>(f->uncoupled.size()), nm = static_cast<Eigen::Index>(f->coupled.size());
-  // A_ff and A_fm from the x-x entries (column-major, rows in order: insertBack), A_MM whole.
+  // A_ff and A_fm from the x-x entries (column-major, rows in order: insertBack), A_mf from the
+  // free columns' coupled rows, A_MM whole.
   Sparse a_ff(nf, nf), a_fm(nf, nm);
+  std::vector<Eigen::Triplet<double>> a_mf;
   a_ff.reserve(a.nonZeros() / 4 + nf);
   a_fm.reserve(nm * 64);
   Eigen::MatrixXd a_mm = Eigen::MatrixXd::Zero(2 * nm, 2 * nm);
@@ -109,13 +111,15 @@ void VelocityBlockFactor::compute(const Sparse& a, VelocityFactorKind kind, Fact
         const bool l_coupled = mark[static_cast<std::size_t>(l)] != 0;
         if (k_coupled && l_coupled) a_mm(2 * row + it.row() % 2, 2 * col + c) = it.value();
         else if (c == 0 && !l_coupled) (k_coupled ? a_fm : a_ff).insertBack(row, col) = it.value();
+        else if (c == 0) a_mf.emplace_back(row, col, it.value());
       }
   }
   a_ff.finalize();
   a_fm.finalize();
   factorise(f->factor, a_ff, ordering, "the velocity block's scalar part");
   if (nm > 0) {
-    f->coupling = a_fm.transpose();
+    f->coupling.resize(nm, nf);
+    f->coupling.setFromTriplets(a_mf.begin(), a_mf.end());
     f->w = f->factor.solve(Eigen::MatrixXd(a_fm));
     const Eigen::MatrixXd g = f->coupling * f->w; // A_mf A_ff^-1 A_fm
     for (Eigen::Index j = 0; j < nm; ++j)

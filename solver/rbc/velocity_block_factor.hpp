@@ -11,9 +11,11 @@
 //    dense Schur complement S = A_MM - (A_mf A_ff^-1 A_fm) (x) I_2 (block Gaussian elimination,
 //    e.g. Saad, "Iterative Methods for Sparse Linear Systems", 2nd ed., SIAM 2003, Sec. 14.2). The
 //    same A^-1 to roundoff, from a factor of half the size: on the canonical matrix (4,980 velocity
-//    unknowns) it factorises in ~24 ms against ~33 and solves in ~0.35 ms against ~0.5
+//    unknowns) it is made in 20.9 ms against 33.3 and applied in 0.336 ms against 0.383
 //    (solver/rbc/BENCHMARKS.md). It keeps W = A_ff^-1 A_fm (dense, unknowns x coupled set), so
 //    that a solve needs one sparse solve, not two.
+// A is taken as symmetric: A_ff's factor reads its lower triangle; A_fm and A_mf are read from the
+// columns they sit in.
 #include <Eigen/Sparse>
 
 #include <memory>
@@ -31,9 +33,11 @@ enum class VelocityFactorKind { vector, scalar };
 
 class VelocityBlockFactor {
 public:
-  /// Above this many particles in the coupled set the `scalar` route's dense Schur complement
-  /// would cost more than it saves; it then factorises all of A as `vector` does.
-  static constexpr int max_coupled_particles = 400;
+  /// Above this many particles in the coupled set the `scalar` route's dense part costs more than
+  /// the smaller sparse factor saves (on a 2,500-particle grid its application costs as much as the
+  /// vector factor's at ~100 coupled particles: solver/rbc/BENCHMARKS.md); it then factorises all of
+  /// A as `vector` does, and so it does if every particle is in the set.
+  static constexpr int max_coupled_particles = 100;
 
   VelocityBlockFactor();
   ~VelocityBlockFactor();
@@ -48,7 +52,7 @@ public:
   [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& r) const;
 
   /// Particles the `scalar` route left to the dense Schur complement (-1 if it factorised all
-  /// of A: the `vector` route, or more than max_coupled_particles).
+  /// of A: the `vector` route, more than max_coupled_particles, or all of them).
   [[nodiscard]] int coupled_particles() const;
 
 private:

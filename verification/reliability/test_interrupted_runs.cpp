@@ -49,9 +49,9 @@ const fs::path reference_dir = root / "reference";
 
 /// The tiny case: 25 x 20 lattice, dt fixed by dt_max_s (Courant step 4e-5 s is larger), so
 /// 30 steps of gamma_t 0.025 reach end_gamma_t = 0.75; checkpoints every 4 steps.
-/// `factors`: how the preconditioner's factors are renewed (every 2 steps on the solver's thread, or
-/// background_refactor_every_steps=2).
-/// `factors`: the solver keys of the run, "key=value" pairs separated by spaces.
+/// `factors`: the solver keys of the run, "key=value" pairs separated by spaces (how the
+/// preconditioner's factors are renewed: every 2 steps on the solver's thread, or in the background,
+/// and which factor).
 std::vector<std::string> case_args(const fs::path& out, const std::string& end_gamma_t = "0.75",
                                    const std::string& factors = "refactor_every_steps=2") {
   std::vector<std::string> a{RBC_RUN,

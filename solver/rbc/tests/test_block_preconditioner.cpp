@@ -454,6 +454,12 @@ TEST(VelocityBlockFactor, ComponentsThatDifferAreCoupledToo) {
   f.compute(a, VelocityFactorKind::scalar, FactorOrdering::metis);
   EXPECT_EQ(f.coupled_particles(), 1);
   EXPECT_LT(relative_residual_of(f, a, Eigen::VectorXd::LinSpaced(100, -1.0, 1.0)), 1e-13);
+  // An x-x entry between particles 2 and 8 that y does not have: both are coupled.
+  Sparse b = scalar_times_identity(12);
+  b.coeffRef(2 * 2, 2 * 8) = b.coeffRef(2 * 8, 2 * 2) = -0.3;
+  f.compute(b, VelocityFactorKind::scalar, FactorOrdering::amd);
+  EXPECT_EQ(f.coupled_particles(), 2);
+  EXPECT_LT(relative_residual_of(f, b, Eigen::VectorXd::LinSpaced(24, -1.0, 1.0)), 1e-13);
 }
 
 TEST(VelocityBlockFactor, TooLargeACoupledSetFactorisesTheWholeBlock) {
@@ -467,6 +473,23 @@ TEST(VelocityBlockFactor, TooLargeACoupledSetFactorisesTheWholeBlock) {
   EXPECT_EQ(g.coupled_particles(), -1);
   EXPECT_LT(relative_residual_of(f, within, Eigen::VectorXd::Ones(within.rows())), 1e-12);
   EXPECT_LT(relative_residual_of(g, beyond, Eigen::VectorXd::Ones(beyond.rows())), 1e-12);
+  // Every particle coupled: nothing is left for the scalar factor.
+  const Sparse all = scalar_times_identity(20, 0.3, 1);
+  f.compute(all, VelocityFactorKind::scalar, FactorOrdering::amd);
+  EXPECT_EQ(f.coupled_particles(), -1);
+  EXPECT_LT(relative_residual_of(f, all, Eigen::VectorXd::Ones(all.rows())), 1e-13);
+}
+
+TEST(VelocityBlockFactor, TheCaseKeyChoosesIt) {
+  for (const std::string kind : {"vector", "scalar"}) {
+    CaseParameters p;
+    p.block_velocity_factor = kind;
+    PackedEllipse e(p);
+    const Sparse m = e.step.flipped_system(e.state, e.step.time_step(e.state));
+    EXPECT_EQ(e.step.factorise_block(m)->velocity_coupled_particles(),
+              kind == "scalar" ? static_cast<int>(e.state.membrane.size()) : -1)
+        << kind;
+  }
 }
 
 TEST(VelocityBlockFactor, RefusesWhatItCannotFactorise) {
