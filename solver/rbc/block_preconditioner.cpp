@@ -1,9 +1,7 @@
 #include "solver/rbc/block_preconditioner.hpp"
 
 #include "solver/common/error.hpp"
-#include "solver/rbc/cholmod_analysis_lock.hpp"
-
-#include <Eigen/CholmodSupport>
+#include "solver/rbc/cholmod_llt.hpp"
 
 #include <cmath>
 
@@ -12,13 +10,9 @@ namespace rbc::coupled {
 using Sparse = Eigen::SparseMatrix<double>;
 
 struct BlockTriangularPreconditioner::Factors {
-  VelocityBlockFactor velocity;                            ///< A
-  Eigen::CholmodSimplicialLLT<Sparse, Eigen::Lower> schur; ///< S^
-  Sparse gradient;                                         ///< B^T (velocity rows, pressure columns)
-  explicit Factors(FactorOrdering ordering) {
-    schur.cholmod().nmethods = 1;
-    schur.cholmod().method[0].ordering = ordering == FactorOrdering::amd ? CHOLMOD_AMD : CHOLMOD_METIS;
-  }
+  VelocityBlockFactor velocity; ///< A
+  CholmodLlt schur;             ///< S^
+  Sparse gradient;              ///< B^T (velocity rows, pressure columns)
 };
 
 BlockTriangularPreconditioner::BlockTriangularPreconditioner() = default;
@@ -37,7 +31,7 @@ void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, 
                   "block preconditioner: ", uniform_pressure_rows, " uniform-pressure rows of ",
                   m.rows() - velocity_rows, " pressure unknowns");
   const Eigen::Index nv = velocity_rows, np = m.rows() - velocity_rows;
-  auto f = std::make_unique<Factors>(ordering);
+  auto f = std::make_unique<Factors>();
   const Sparse a = m.topLeftCorner(nv, nv);
   f->gradient = m.topRightCorner(nv, np);
   // S^ = C + beta diag(B diag(A)^-1 B^T); C is the negated lower-right block.
@@ -49,13 +43,7 @@ void BlockTriangularPreconditioner::compute(const Sparse& m, int velocity_rows, 
   for (Eigen::Index k = 0; k < np; ++k) schur.coeffRef(k, k) += schur_beta * lumped(k);
 
   f->velocity.compute(a, velocity, ordering);
-  {
-    const std::lock_guard<std::mutex> lock(cholmod_analysis_mutex());
-    f->schur.analyzePattern(schur);
-  }
-  f->schur.factorize(schur);
-  ensure_numerics(f->schur.info() == Eigen::Success, "block preconditioner: the Schur approximation is not positive "
-                  "definite (CHOLMOD status ", f->schur.cholmod().status, ", ", np, " unknowns)");
+  factorise_llt(f->schur, schur, ordering, "the Schur approximation");
   lambda_ = deflation_ = 0;
   uniform_rows_ = uniform_pressure_rows;
   if (uniform_rows_ > 0) {

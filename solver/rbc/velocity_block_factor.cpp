@@ -1,23 +1,20 @@
 #include "solver/rbc/velocity_block_factor.hpp"
 
 #include "solver/common/error.hpp"
-#include "solver/rbc/cholmod_analysis_lock.hpp"
+#include "solver/rbc/cholmod_llt.hpp"
 
-#include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <mutex>
 #include <vector>
 
 namespace rbc::coupled {
 
 using Sparse = Eigen::SparseMatrix<double>;
-using Llt = Eigen::CholmodSimplicialLLT<Sparse, Eigen::Lower>;
 
 struct VelocityBlockFactor::Impl {
   bool scalar = false;
-  Llt factor;                  ///< A (vector), or A_ff (scalar)
+  CholmodLlt factor;           ///< A (vector), or A_ff (scalar)
   std::vector<int> uncoupled;  ///< scalar: the particle of each row of A_ff
   std::vector<int> coupled;    ///< scalar: the coupled set's particles
   Sparse coupling;             ///< scalar: A_mf, coupled set x free particles
@@ -26,18 +23,6 @@ struct VelocityBlockFactor::Impl {
 };
 
 namespace {
-
-void factorise(Llt& f, const Sparse& a, FactorOrdering ordering, const char* what) {
-  f.cholmod().nmethods = 1;
-  f.cholmod().method[0].ordering = ordering == FactorOrdering::amd ? CHOLMOD_AMD : CHOLMOD_METIS;
-  {
-    const std::lock_guard<std::mutex> lock(cholmod_analysis_mutex());
-    f.analyzePattern(a);
-  }
-  f.factorize(a);
-  ensure_numerics(f.info() == Eigen::Success, "block preconditioner: ", what, " is not positive definite (CHOLMOD status ",
-                  f.cholmod().status, ", ", a.rows(), " unknowns)");
-}
 
 /// Marks every particle k (and its partner l) where an entry of `a` breaks A = A_s (x) I_2: an x-y
 /// entry, or an x-x entry that the y-y one does not repeat exactly. The inertia and viscous entries
@@ -82,7 +67,7 @@ void VelocityBlockFactor::compute(const Sparse& a, VelocityFactorKind kind, Fact
   const auto coupled_count = static_cast<long>(std::count(mark.begin(), mark.end(), 1));
   const Eigen::Index particles = a.cols() / 2;
   if (kind == VelocityFactorKind::vector || coupled_count > max_coupled_particles || coupled_count == particles) {
-    factorise(f->factor, a, ordering, "the velocity block");
+    factorise_llt(f->factor, a, ordering, "the velocity block");
     impl_ = std::move(f);
     return;
   }
@@ -116,7 +101,7 @@ void VelocityBlockFactor::compute(const Sparse& a, VelocityFactorKind kind, Fact
   }
   a_ff.finalize();
   a_fm.finalize();
-  factorise(f->factor, a_ff, ordering, "the velocity block's scalar part");
+  factorise_llt(f->factor, a_ff, ordering, "the velocity block's scalar part");
   if (nm > 0) {
     f->coupling.resize(nm, nf);
     f->coupling.setFromTriplets(a_mf.begin(), a_mf.end());

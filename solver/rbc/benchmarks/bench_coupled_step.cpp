@@ -2,10 +2,10 @@
 // (20 x 20 um, d0 = 0.4 um, ~2,900 particles, ~7,700 unknowns) at the production step
 // (Courant 1): the canonical case (Ca_B = 1, alpha = 1) and the stiffest one (Ca_B = 0.05).
 // Issue 5's target: the canonical case to gamma t = 200 in <= 60 s, i.e. <= 12 ms per step at
-// Courant 1 (5,000 steps) or <= 24 ms at Courant 2 (2,500 steps, the main job). Counters: sparse factorisations and GMRES iterations per step. The
-// initial packing (part of every run) is done before the timed steps. The cell is the one the
-// runs use: the biconcave shape of Appendix A (48 particles), relaxed by shape_prep in memory
-// exactly as rbc-shape does (0.4 s, once).
+// Courant 1 (5,000 steps) or <= 24 ms at Courant 2 (2,500 steps, the main job). Counters: sparse
+// factorisations and GMRES iterations per step. The initial packing (part of every run) is done
+// before the timed steps. The cell is the one the runs use: the biconcave shape of Appendix A (48
+// particles), relaxed by shape_prep in memory exactly as rbc-shape does (0.4 s, once).
 #include "shape_prep/shape_preparation.hpp"
 #include "solver/rbc/case_reader.hpp"
 #include "solver/rbc/cell_placement.hpp"
