@@ -15,6 +15,7 @@ ImplicitViscousPredictor::ImplicitViscousPredictor(const KernelConstants& viscos
   rbc::require(settings.wall_distance_floor_over_d0 > 0.0 && settings.wall_distance_floor_over_d0 <= 0.5,
                "viscous predictor: wall_distance_floor_over_d0 must be in (0, 0.5], got ",
                settings.wall_distance_floor_over_d0);
+  require_aggregate_bins("viscous predictor", settings.aggregate_length_over_d0, settings.aggregate_height_over_d0);
 }
 
 void ImplicitViscousPredictor::assemble(const Particles& p, const std::vector<NeighbourPair>& pairs, double dt_s) {
@@ -100,7 +101,8 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
     if (settings_.solver.uses_aggregates()) {
       std::vector<int> aggregate;
       const int used = spatial_aggregates(p.position_m, particle_of_unknown_,
-                                          settings_.aggregate_size_over_radius * kernel_.radius_m, aggregate);
+                                          settings_.aggregate_length_over_d0 * kernel_.d0_m,
+                                          settings_.aggregate_height_over_d0 * kernel_.d0_m, aggregate);
       solver_.set_aggregates(std::move(aggregate), used);
     }
     solver_.set_matrix(matrix_);
@@ -139,7 +141,8 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
       // One coarse unknown per aggregate and component (x of unknown u at 2u, y at 2u+1).
       std::vector<int> aggregate;
       const int used = spatial_aggregates(p.position_m, particle_of_unknown_,
-                                          settings_.aggregate_size_over_radius * kernel_.radius_m, aggregate);
+                                          settings_.aggregate_length_over_d0 * kernel_.d0_m,
+                                          settings_.aggregate_height_over_d0 * kernel_.d0_m, aggregate);
       std::vector<int> interleaved(2 * static_cast<std::size_t>(m));
       for (int u = 0; u < m; ++u)
         for (int c = 0; c < 2; ++c) interleaved[2 * static_cast<std::size_t>(u) + c] = 2 * aggregate[static_cast<std::size_t>(u)] + c;

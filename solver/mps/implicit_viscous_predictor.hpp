@@ -31,25 +31,24 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <limits>
 #include <vector>
 
 namespace rbc::mps {
 
 struct ViscousPredictorSettings {
-  /// `automatic`: Jacobi-CG at the paper's size (~15 % cheaper there), two-level CG (Jacobi +
-  /// aggregation coarse level, TwoLevelPreconditioner) from ~8k unknowns, warm-started from
-  /// u^k + the previous increment. Two-level needs 12-15 iterations per step (x and y solved
-  /// apart; 7-8 with both in one CG, solve_components_together) from 2.9k to 100k particles,
-  /// where Jacobi-CG needs 31 -> 75 (17 in one CG at 2.9k) as the domain grows (the long
-  /// waves near the rho/dt floor of the spectrum are what a one-level preconditioner cannot
-  /// reach); CHOLMOD refactorisation every step is far slower
-  /// (BENCHMARKS.md).
+  /// Two-level CG (Jacobi + an aggregation coarse level, TwoLevelPreconditioner) on layers one
+  /// particle row high across the period (aggregate_* below), warm-started from u^k + the previous
+  /// increment: 2.4-3.0 iterations per step (both components in one CG) from 2.9k to 100k
+  /// particles, where Jacobi-CG needs 17 at 2.9k and grows with the domain side, and two-level CG
+  /// on 4 d0 squares needs 6.6-7.7 (BENCHMARKS.md, "Layers as the coarse space"). CHOLMOD
+  /// refactorisation every step is far slower.
   /// The tolerance is relative to the residual of u^k over both components (the force
   /// imbalance the step removes), so the step's change is solved to 0.1 % however small the
   /// step. Measured: at 1e-3 the start-up Couette errors agree with a 1e-6 solve to 4 digits
   /// and 1,000 shear steps give the same profile error and cross-flow noise; 1e-2 leaves
   /// ~3e-4 u0 of solver error in a 1,000-step transient; 1e-1 is visibly wrong.
-  SpdSolverSettings solver{SpdSolverMethod::automatic, 1.0e-3, 2000};
+  SpdSolverSettings solver{SpdSolverMethod::two_level_cg, 1.0e-3, 2000};
   /// d_i is floored at this fraction of d0 in the wall extrapolation (a fluid particle on
   /// the wall plane would otherwise divide by zero).
   double wall_distance_floor_over_d0 = 0.1;
@@ -63,9 +62,13 @@ struct ViscousPredictorSettings {
   /// in one CG"): ~45 % fewer matrix passes per step at every size; the solve is 21 % cheaper
   /// with Jacobi-CG (2.9k particles), no cheaper with two-level CG, whose set-up leads.
   bool solve_components_together = true;
-  /// Aggregate edge for two_level_cg in units of the viscosity kernel radius (1.3 x 3.1 d0
-  /// = 4 d0: ~16 particles per aggregate).
-  double aggregate_size_over_radius = 1.3;
+  /// Aggregates of two_level_cg: bins of the current positions, aggregate_length_over_d0 along x
+  /// (infinity: one layer across the period) by aggregate_height_over_d0 along y. See
+  /// PressureSolverSettings for why layers one row high: the same holds for the velocity, whose
+  /// step change in a channel is mostly its x-average profile. 4 d0 squares (4 x 4) were the
+  /// earlier default.
+  double aggregate_length_over_d0 = std::numeric_limits<double>::infinity();
+  double aggregate_height_over_d0 = 1.0;
 };
 
 struct ViscousSolveReport {

@@ -11,6 +11,7 @@ KernelConstants KernelConstants::from_square_lattice(double d0_m, double radius_
   rbc::require(radius_over_d0 > 1.0 && radius_over_d0 < 20.0,
                "kernel: effective radius r_e/d0 must be in (1, 20), got ", radius_over_d0);
   KernelConstants k;
+  k.d0_m = d0_m;
   k.radius_m = radius_over_d0 * d0_m;
   const int reach = static_cast<int>(std::ceil(radius_over_d0));
   double sum_w = 0.0;

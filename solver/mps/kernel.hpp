@@ -10,6 +10,7 @@ namespace rbc::mps {
 inline constexpr int dimension = 2;
 
 struct KernelConstants {
+  double d0_m = 0.0;        ///< lattice spacing the constants were summed on
   double radius_m = 0.0;    ///< effective radius r_e
   double n0 = 0.0;          ///< number density of an interior lattice particle
   double lambda_m2 = 0.0;   ///< lambda = sum w r^2 / sum w over the interior lattice [m^2]

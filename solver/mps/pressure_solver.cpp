@@ -13,8 +13,7 @@ namespace rbc::mps {
 
 PressureSolver::PressureSolver(const KernelConstants& pressure_kernel, PressureSolverSettings settings)
     : kernel_(pressure_kernel), settings_(settings), solver_(settings.solver) {
-  rbc::require(settings.aggregate_size_over_radius >= 0.5 && settings.aggregate_size_over_radius <= 20.0,
-               "pressure: aggregate_size_over_radius must be in [0.5, 20], got ", settings.aggregate_size_over_radius);
+  require_aggregate_bins("pressure", settings.aggregate_length_over_d0, settings.aggregate_height_over_d0);
   rbc::require(settings.density_source_weight >= 0.0 && settings.density_source_weight <= 1.0,
                "pressure: density_source_weight (gamma) must be in [0, 1], got ", settings.density_source_weight);
   rbc::require(settings.relative_compressibility >= 0.0 && settings.relative_compressibility < 1.0,
@@ -76,7 +75,8 @@ void PressureSolver::solve(Particles& p, const Eigen::Matrix2Xd& u_star, const s
 
   if (settings_.solver.uses_aggregates()) {
     std::vector<int> aggregate;
-    const int used = spatial_aggregates(p.position_m, particle, settings_.aggregate_size_over_radius * kernel_.radius_m, aggregate);
+    const int used = spatial_aggregates(p.position_m, particle, settings_.aggregate_length_over_d0 * kernel_.d0_m,
+                                        settings_.aggregate_height_over_d0 * kernel_.d0_m, aggregate);
     solver_.set_aggregates(std::move(aggregate), used);
   }
   solver_.set_matrix(matrix_);

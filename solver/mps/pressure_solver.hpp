@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <vector>
 
 namespace rbc::mps {
@@ -35,18 +36,26 @@ struct PressureSolverSettings {
   double relative_compressibility = 1.0e-8;
   /// Jacobi CG warm-started from the previous pressure: relative residual 1e-6 leaves a
   /// divergence error of ~1e-6 of the source; see BENCHMARKS.md for the measured choice.
-  /// `automatic`: Jacobi-CG at the paper's size, two-level CG (Jacobi + aggregation coarse
-  /// level) from ~8k unknowns, warm-started from the previous pressure. The two-level count
-  /// stays at ~27-30 iterations from 2.9k to 100k particles where Jacobi-CG grows with the
-  /// domain side (29 -> 55 -> 108 -> 169); see BENCHMARKS.md. Relative residual 1e-6: the
+  /// Two-level CG (Jacobi + an aggregation coarse level) on layers one particle row high,
+  /// warm-started from the previous pressure: ~7 iterations per step from 2.9k to 100k particles,
+  /// where Jacobi-CG needs 28 at 2.9k and grows with the domain side (29 -> 55 -> 108 -> 169),
+  /// and two-level CG on 4.2 d0 squares stays at 27-30; see BENCHMARKS.md. Relative residual 1e-6: the
   /// iteration count hardly depends on it (28.6 at 1e-6, 26 at 1e-4 with Jacobi-CG), and the
   /// MPS projection itself leaves ~1/12 of a divergence in place (its Laplacian and gradient
   /// are not each other's adjoint), so it is not the accuracy bottleneck.
-  SpdSolverSettings solver{SpdSolverMethod::automatic, 1.0e-6, 20000};
-  /// Aggregate edge of two_level_cg in units of the kernel radius (2 r_e = 4.2 d0 at
-  /// r_e = 2.1 d0: ~18 particles per aggregate). Aggregates are bins of the current positions;
-  /// any aggregation gives a valid SPD preconditioner, this one only sets its quality.
-  double aggregate_size_over_radius = 2.0;
+  SpdSolverSettings solver{SpdSolverMethod::two_level_cg, 1.0e-6, 20000};
+  /// Aggregates of two_level_cg: bins of the current positions, aggregate_length_over_d0 along x
+  /// (infinity: one layer across the whole period) by aggregate_height_over_d0 along y. Any
+  /// aggregation gives a valid SPD preconditioner; this one sets its quality. In the sheared
+  /// channel the source is dominated by its x-average: the sliding rows next to each wall
+  /// drive a pressure that depends on y alone. An eigen-decomposition of the Jacobi-scaled PPE
+  /// at 2,900 particles put half of the right-hand side's norm on one such mode (eigenvalue
+  /// 4.7e-3 of a spectrum reaching 1.5), which Jacobi-CG needs ~20 iterations to resolve. A
+  /// coarse space of layers holds every function of y exactly when a layer is one particle row;
+  /// 2, 4 and 8 d0 layers needed 13, 21 and 35 iterations instead of 8, and 4.2 d0 squares,
+  /// whose piecewise-constant interpolation jumps across every square, 27 (BENCHMARKS.md).
+  double aggregate_length_over_d0 = std::numeric_limits<double>::infinity();
+  double aggregate_height_over_d0 = 1.0;
 };
 
 class PressureSolver {

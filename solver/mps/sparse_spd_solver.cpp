@@ -238,8 +238,8 @@ SpdSolveReport SparseSpdSolver::solve_paired(const Eigen::Matrix2Xd& b, Eigen::M
   return report;
 }
 
-int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int>& particle_of_unknown, double edge_m,
-                       std::vector<int>& aggregate) {
+int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int>& particle_of_unknown, double length_m,
+                       double height_m, std::vector<int>& aggregate) {
   const auto m = particle_of_unknown.size();
   aggregate.assign(m, 0);
   if (m == 0) return 0;
@@ -249,11 +249,20 @@ int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int
     lo = lo.cwiseMin(position_m.col(k));
     hi = hi.cwiseMax(position_m.col(k));
   }
-  const int columns = static_cast<int>((hi.x() - lo.x()) / edge_m) + 1;
+  // Bins are aligned to x = 0 and y = 0 rather than to the lowest particle, so that they do not
+  // move with it: ChannelLattice's rows sit at half-integer d0 above the wall plane y = 0, and
+  // one-d0 layers are then centred on them whatever the jitter.
+  const bool layers = std::isinf(length_m);
+  const double x0 = layers ? 0.0 : std::floor(lo.x() / length_m) * length_m;
+  const double y0 = std::floor(lo.y() / height_m) * height_m;
+  const int columns = layers ? 1 : static_cast<int>((hi.x() - x0) / length_m) + 1;
+  const int rows = static_cast<int>((hi.y() - y0) / height_m) + 1;
   int count = 0;
   for (std::size_t u = 0; u < m; ++u) {
-    const Eigen::Vector2d r = position_m.col(particle_of_unknown[u]) - lo;
-    aggregate[u] = static_cast<int>(r.y() / edge_m) * columns + static_cast<int>(r.x() / edge_m);
+    const Eigen::Vector2d r = position_m.col(particle_of_unknown[u]);
+    const int row = std::min(static_cast<int>((r.y() - y0) / height_m), rows - 1);
+    const int column = layers ? 0 : std::min(static_cast<int>((r.x() - x0) / length_m), columns - 1);
+    aggregate[u] = row * columns + column;
     count = std::max(count, aggregate[u] + 1);
   }
   std::vector<int> dense(static_cast<std::size_t>(count), -1);
@@ -263,6 +272,14 @@ int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int
     g = dense[static_cast<std::size_t>(g)];
   }
   return used;
+}
+
+void require_aggregate_bins(const char* owner, double length_over_d0, double height_over_d0) {
+  rbc::require(height_over_d0 >= 0.5 && height_over_d0 <= 100.0, owner,
+               ": aggregate_height_over_d0 must be in [0.5, 100], got ", height_over_d0);
+  rbc::require((length_over_d0 >= 0.5 && length_over_d0 <= 100.0) ||
+                   length_over_d0 == std::numeric_limits<double>::infinity(),
+               owner, ": aggregate_length_over_d0 must be in [0.5, 100] or infinity (layers), got ", length_over_d0);
 }
 
 void SymmetricPairAssembler::reset(int n_unknowns) {

@@ -28,9 +28,10 @@ struct SpdSolverSettings {
   /// Stop when ||b - A x|| <= relative_tolerance ||b|| (Eigen's CG criterion).
   double relative_tolerance = 1.0e-6;
   int max_iterations = 5000;
-  /// For `automatic`: measured break-even of one- and two-level CG on this machine (at 2.9k
-  /// particles Jacobi-CG is ~15 % cheaper per step, from ~10k on the two-level method wins
-  /// and keeps its iteration count flat; BENCHMARKS.md).
+  /// For `automatic`: measured break-even of one- and two-level CG on this machine with the
+  /// earlier square aggregates (at 2.9k particles Jacobi-CG was ~15 % cheaper per step, from ~10k
+  /// on the two-level method won; BENCHMARKS.md). With layer aggregates two-level CG is cheaper at
+  /// every size measured, and the MPS core's defaults name it directly.
   int automatic_threshold_unknowns = 8000;
   /// two_level_cg: the coarse level (aggregates, coarse matrix, its factor) is kept for up to this many
   /// set_matrix calls, with the Jacobi part renewed at every call; 1 rebuilds it at every call. The

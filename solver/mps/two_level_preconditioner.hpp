@@ -21,10 +21,15 @@
 
 namespace rbc::mps {
 
-/// Square bins of edge `edge_m` over the given particles' current positions, renumbered densely
-/// (empty bins dropped): the aggregates of TwoLevelPreconditioner. Returns the count.
-int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int>& particle_of_unknown, double edge_m,
-                       std::vector<int>& aggregate_of_unknown);
+/// Rectangular bins, `length_m` along x by `height_m` along y, over the given particles' current
+/// positions, renumbered densely (empty bins dropped): the aggregates of TwoLevelPreconditioner.
+/// Returns the count. length_m = infinity makes each bin a layer across the whole x extent.
+int spatial_aggregates(const Eigen::Matrix2Xd& position_m, const std::vector<int>& particle_of_unknown, double length_m,
+                       double height_m, std::vector<int>& aggregate_of_unknown);
+
+/// InputError naming `owner` unless the bin height (in d0) is in [0.5, 100] and the length is in
+/// [0.5, 100] or +infinity (layers).
+void require_aggregate_bins(const char* owner, double length_over_d0, double height_over_d0);
 
 class TwoLevelPreconditioner {
 public:

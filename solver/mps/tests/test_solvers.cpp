@@ -8,10 +8,14 @@
 #include "solver/mps/paired_component_operator.hpp"
 #include "solver/mps/pressure_solver.hpp"
 #include "solver/mps/sparse_spd_solver.hpp"
+#include "solver/mps/two_level_preconditioner.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 
 using namespace rbc::mps;
 
@@ -295,7 +299,7 @@ TEST(ImplicitViscousPredictor, CoupledBlockPathMatchesComponentPath) {
   const Eigen::Matrix2Xd ub = b.solve(p, f);
   EXPECT_TRUE(b.last_report().coupled);
   EXPECT_LT((ua - ub).norm() / ua.norm(), 1e-9);
-  // Two-level CG (the default above ~8k unknowns) on the coupled 2n path, interleaved aggregates.
+  // Two-level CG (the default) on the coupled 2n path, interleaved aggregates.
   ViscousPredictorSettings tight;
   tight.solver.method = SpdSolverMethod::two_level_cg;
   tight.solver.relative_tolerance = 1e-10;
@@ -362,4 +366,97 @@ TEST(PressureSolver, NullSpaceHandledAndDivergenceRemoved) {
     }
   std::printf("PPE projection: |div u| reduced by a factor %.1f\n", std::sqrt(before / after));
   EXPECT_LT(after, 0.2 * before);  // the MPS projection is approximate (different Laplacian and gradient)
+}
+
+TEST(SpatialAggregates, LayersSpanThePeriodAndKeepEachRowTogether) {
+  const ChannelSpec spec = small_channel();
+  const ChannelLattice lattice(spec);
+  Particles p = lattice.build();
+  // Slide the rows as a shear flow does and jitter every particle by up to 0.3 d0 in y: bins
+  // centred on the rows keep each row in one layer.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.3 * d0, 0.3 * d0);
+  std::vector<int> all;
+  for (int k = 0; k < p.size(); ++k) {
+    p.position_m(0, k) += 0.37 * p.position_m(1, k);
+    p.position_m(1, k) += jitter(rng);
+    all.push_back(k);
+  }
+  std::vector<int> layer;
+  const int count = spatial_aggregates(p.position_m, all, std::numeric_limits<double>::infinity(), d0, layer);
+  const int rows = spec.fluid_layers + 2 * (spec.wall_layers + spec.dummy_layers);
+  EXPECT_EQ(count, rows);
+  const Particles rest = lattice.build();
+  for (int a = 0; a < p.size(); ++a)
+    for (int b = a + 1; b < p.size(); b += 7) {
+      const bool same_row = std::abs(rest.position_m(1, a) - rest.position_m(1, b)) < 0.5 * d0;
+      EXPECT_EQ(layer[static_cast<std::size_t>(a)] == layer[static_cast<std::size_t>(b)], same_row) << a << " " << b;
+    }
+  // Finite bins: 12 d0 of period in 4 d0 columns, rows in 4 d0 bands.
+  std::vector<int> square;
+  const int squares = spatial_aggregates(rest.position_m, all, 4.0 * d0, 4.0 * d0, square);
+  EXPECT_EQ(squares, 3 * ((rows + 3) / 4));
+}
+
+TEST(SpatialAggregates, BinSizesOutsideTheirRangeAreRefused) {
+  const auto k = KernelConstants::from_square_lattice(d0, 2.1);
+  const ChannelWalls walls = ChannelLattice(small_channel()).walls();
+  for (double bad : {0.3, 101.0, 0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    PressureSolverSettings ps;
+    ps.aggregate_height_over_d0 = bad;
+    EXPECT_THROW(PressureSolver(k, ps), rbc::InputError) << bad;
+    ps = {};
+    ps.aggregate_length_over_d0 = bad;
+    EXPECT_THROW(PressureSolver(k, ps), rbc::InputError) << bad;
+    ViscousPredictorSettings vs;
+    vs.aggregate_length_over_d0 = bad;
+    EXPECT_THROW(ImplicitViscousPredictor(k, walls, d0, vs), rbc::InputError) << bad;
+  }
+  PressureSolverSettings minus_infinity;
+  minus_infinity.aggregate_length_over_d0 = -std::numeric_limits<double>::infinity();
+  try {
+    PressureSolver(k, minus_infinity);
+    ADD_FAILURE() << "a length of -infinity was accepted";
+  } catch (const rbc::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("aggregate_length_over_d0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PressureSolver, LayerCoarseSpaceSolvesAnXAverageSourceInAFewIterations) {
+  // A divergence that depends on y alone, as the sliding rows next to a sheared wall drive (the
+  // finding behind the layer default, BENCHMARKS.md): on the lattice its pressure is constant
+  // along each row, so it lies in the coarse space of one-row layers, and CG needs almost no
+  // iterations (the additive Jacobi term keeps them from being one: M^-1 A = I + D^-1 A on that
+  // space, condition number <= 3); Jacobi-CG needs more as the channel gets taller, and so do
+  // squares of 4.2 d0, whose piecewise-constant interpolation jumps across every square.
+  ChannelSpec spec = small_channel();
+  spec.fluid_layers = 60;
+  const ChannelLattice lattice(spec);
+  Particles p = lattice.build();
+  NeighbourSearch s(2.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  const auto k = KernelConstants::from_square_lattice(d0, 2.1);
+  p.number_density = number_density(p.size(), s.pairs(), k);
+  Eigen::Matrix2Xd u_star = p.velocity_m_s;
+  const double H = lattice.gap_m();
+  for (int i = 0; i < p.size(); ++i)
+    if (is_mobile(p.type[static_cast<std::size_t>(i)])) u_star(1, i) = 1e-3 * std::sin(M_PI * p.position_m(1, i) / H);
+  auto iterations = [&](SpdSolverMethod method, double length_over_d0, double height_over_d0) {
+    PressureSolverSettings ps;
+    ps.solver.method = method;
+    ps.aggregate_length_over_d0 = length_over_d0;
+    ps.aggregate_height_over_d0 = height_over_d0;
+    Particles q = p;
+    PressureSolver solver(k, ps);
+    solver.solve(q, u_star, s.pairs(), 4e-5);
+    EXPECT_LE(solver.last_report().relative_residual, 1e-6);
+    return solver.last_report().iterations;
+  };
+  const int layers = iterations(SpdSolverMethod::two_level_cg, std::numeric_limits<double>::infinity(), 1.0);
+  const int squares = iterations(SpdSolverMethod::two_level_cg, 4.2, 4.2);
+  const int jacobi = iterations(SpdSolverMethod::jacobi_cg, 1.0, 1.0);
+  std::printf("y-only PPE source, CG iterations to 1e-6: layers %d, 4.2 d0 squares %d, Jacobi %d\n", layers, squares, jacobi);
+  EXPECT_LE(layers, 8);
+  EXPECT_LT(2 * layers, squares);
+  EXPECT_LT(2 * layers, jacobi);
 }
