@@ -2,6 +2,7 @@
 
 #include "solver/common/error.hpp"
 #include "solver/mps/operators.hpp"
+#include "solver/mps/paired_component_operator.hpp"
 #include "solver/mps/two_level_preconditioner.hpp"
 
 #include <algorithm>
@@ -110,11 +111,9 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
     // remove, over both components together. Relative to ||b|| instead (dominated by
     // rho/dt u^k) the error per step would be a fixed fraction of |u| however small the
     // step's change, and it accumulates as a lag over many short steps.
-    Eigen::Matrix2Xd residual_of_old(2, m);
-    for (int c = 0; c < 2; ++c) {
-      const Eigen::VectorXd old_u = old_velocity.row(c).transpose();
-      residual_of_old.row(c) = (rhs.row(c).transpose() - matrix_ * old_u).transpose();
-    }
+    Eigen::Matrix2Xd residual_of_old = rhs;
+    Eigen::Map<Eigen::VectorXd> residual(residual_of_old.data(), 2 * m);
+    PairedComponentOperator(matrix_).add_product(residual, Eigen::Map<const Eigen::VectorXd>(old_velocity.data(), 2 * m), -1.0);
     const double reference = std::max(residual_of_old.norm(), 1e-12 * rhs.norm());
     report_.components_together = settings_.solve_components_together;
     if (settings_.solve_components_together) {
@@ -133,7 +132,7 @@ Eigen::Matrix2Xd ImplicitViscousPredictor::solve(const Particles& p, const Eigen
     std::vector<Eigen::Triplet<double>> t = coupled_entries_;
     t.reserve(t.size() + 2 * static_cast<std::size_t>(matrix_.nonZeros()));
     for (int r = 0; r < m; ++r)
-      for (SparseMatrixRM::InnerIterator it(matrix_, r); it; ++it)
+      for (SymmetricCsrMatrix::InnerIterator it(matrix_, r); it; ++it)
         for (int c = 0; c < 2; ++c) t.emplace_back(2 * r + c, 2 * static_cast<int>(it.col()) + c, it.value());
     SparseMatrixRM big(2 * m, 2 * m);
     big.setFromTriplets(t.begin(), t.end());

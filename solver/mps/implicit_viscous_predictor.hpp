@@ -97,7 +97,7 @@ public:
   /// Particle index -> unknown index (-1 for wall and dummy particles).
   [[nodiscard]] const std::vector<int>& unknown_of_particle() const { return unknown_; }
   [[nodiscard]] int unknown_count() const { return static_cast<int>(particle_of_unknown_.size()); }
-  [[nodiscard]] const SparseMatrixRM& matrix() const { return matrix_; }
+  [[nodiscard]] const SymmetricCsrMatrix& matrix() const { return matrix_; }
   [[nodiscard]] const ViscousSolveReport& last_report() const { return report_; }
   [[nodiscard]] const KernelConstants& kernel() const { return kernel_; }
 
@@ -110,7 +110,7 @@ private:
   std::vector<int> unknown_;
   std::vector<int> particle_of_unknown_;
   SymmetricPairAssembler assembler_;
-  SparseMatrixRM matrix_;
+  SymmetricCsrMatrix matrix_;
   Eigen::Matrix2Xd wall_rhs_;  ///< sum of wall-pair terms a_ij beta u_w, per unknown
   std::vector<Eigen::Triplet<double>> coupled_entries_;
   Eigen::Matrix2Xd last_increment_;

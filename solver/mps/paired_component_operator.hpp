@@ -36,11 +36,11 @@ public:
   enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic, IsRowMajor = false };
 
   PairedComponentOperator() = default;
-  explicit PairedComponentOperator(const SparseMatrixRM& a) : a_(&a) {}
+  explicit PairedComponentOperator(const SymmetricCsrMatrix& a) : a_(&a) {}
 
   [[nodiscard]] Eigen::Index rows() const { return 2 * a_->rows(); }
   [[nodiscard]] Eigen::Index cols() const { return 2 * a_->cols(); }
-  [[nodiscard]] const SparseMatrixRM& matrix() const { return *a_; }
+  [[nodiscard]] const SymmetricCsrMatrix& matrix() const { return *a_; }
 
   template <typename Rhs>
   Eigen::Product<PairedComponentOperator, Rhs, Eigen::AliasFreeProduct> operator*(const Eigen::MatrixBase<Rhs>& x) const {
@@ -48,12 +48,12 @@ public:
   }
 
   /// dst += alpha * blockdiag(A, A) * src on interleaved vectors. Per row and component the sum
-  /// runs over the row's entries in storage order, as Eigen's row-major product does.
+  /// runs over the row's entries in storage order, as SymmetricCsrMatrix's own product does.
   template <typename Dest> void add_product(Dest& dst, const Eigen::Ref<const Eigen::VectorXd>& src, double alpha) const {
     const int m = static_cast<int>(a_->rows());
-    const int* outer = a_->outerIndexPtr();
-    const int* inner = a_->innerIndexPtr();
-    const double* value = a_->valuePtr();
+    const int* outer = a_->outer();
+    const int* inner = a_->inner();
+    const double* value = a_->value();
     const double* x = src.data();
     // The two components as one two-lane packet (SSE2 / NEON through Eigen): each lane does the
     // scalar multiply-add in the scalar order, so the sums are bit for bit those of a scalar loop,
@@ -68,7 +68,7 @@ public:
   }
 
 private:
-  const SparseMatrixRM* a_ = nullptr;
+  const SymmetricCsrMatrix* a_ = nullptr;
 };
 
 /// Applies a scalar preconditioner of A (already computed on A) to each component.

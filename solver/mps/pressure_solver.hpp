@@ -72,13 +72,13 @@ public:
   [[nodiscard]] const SpdSolveReport& last_report() const { return report_; }
   [[nodiscard]] double last_assembly_s() const { return assembly_s_; }
   [[nodiscard]] const KernelConstants& kernel() const { return kernel_; }
-  [[nodiscard]] const SparseMatrixRM& matrix() const { return matrix_; }
+  [[nodiscard]] const SymmetricCsrMatrix& matrix() const { return matrix_; }
 
 private:
   KernelConstants kernel_;
   PressureSolverSettings settings_;
   SymmetricPairAssembler assembler_;
-  SparseMatrixRM matrix_;
+  SymmetricCsrMatrix matrix_;
   SparseSpdSolver solver_;
   SpdSolveReport report_;
   double assembly_s_ = 0.0;

@@ -50,14 +50,14 @@ std::string to_string(SpdSolverMethod m) {
 }
 
 struct SparseSpdSolver::Impl {
-  using JacobiCg = Eigen::ConjugateGradient<SparseMatrixRM, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>;
+  using JacobiCg = Eigen::ConjugateGradient<SymmetricCsrMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>;
   using IcCg = Eigen::ConjugateGradient<SparseMatrixRM, Eigen::Lower | Eigen::Upper,
                                         Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>;
   using Cholmod = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
   std::optional<JacobiCg> jacobi;
   std::optional<IcCg> ic;
   std::optional<Cholmod> cholmod;
-  using TwoLevelCg = Eigen::ConjugateGradient<SparseMatrixRM, Eigen::Lower | Eigen::Upper, TwoLevelPreconditioner>;
+  using TwoLevelCg = Eigen::ConjugateGradient<SymmetricCsrMatrix, Eigen::Lower | Eigen::Upper, TwoLevelPreconditioner>;
   std::optional<TwoLevelCg> two_level;
   // Both components in one CG, with the scalar preconditioner of set_matrix applied to each.
   using PairedJacobiCg = Eigen::ConjugateGradient<PairedComponentOperator, Eigen::Lower | Eigen::Upper,
@@ -70,7 +70,9 @@ struct SparseSpdSolver::Impl {
   std::shared_ptr<const std::vector<int>> aggregates;
   int aggregate_count = 0;
   Eigen::SparseMatrix<double> column_major;
-  const SparseMatrixRM* a = nullptr;
+  SparseMatrixRM sorted;             ///< incomplete Cholesky's copy of A (it needs sorted rows)
+  SymmetricCsrMatrix owned;          ///< the copy set_matrix(const SparseMatrixRM&) makes
+  const SymmetricCsrMatrix* a = nullptr;
   // Two-level coarse-level reuse: its age in set_matrix calls (-1: none yet), the most iterations a
   // solve took while it was fresh, and whether a later solve asked for a rebuild.
   int coarse_age = -1;
@@ -103,6 +105,11 @@ void SparseSpdSolver::set_aggregates(std::vector<int> aggregate_of, int count) {
 }
 
 void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
+  impl_->owned = SymmetricCsrMatrix(a);
+  set_matrix(impl_->owned);
+}
+
+void SparseSpdSolver::set_matrix(const SymmetricCsrMatrix& a) {
   const auto t0 = std::chrono::steady_clock::now();
   impl_->a = &a;
   active_ = settings_.method;
@@ -119,7 +126,8 @@ void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
     if (!impl_->ic) impl_->ic.emplace();
     impl_->ic->setTolerance(settings_.relative_tolerance);
     impl_->ic->setMaxIterations(settings_.max_iterations);
-    impl_->ic->compute(a);
+    impl_->sorted = a.sorted();
+    impl_->ic->compute(impl_->sorted);
     rbc::ensure_numerics(impl_->ic->info() == Eigen::Success, "incomplete Cholesky factorisation failed");
     break;
   case SpdSolverMethod::two_level_cg:
@@ -146,7 +154,7 @@ void SparseSpdSolver::set_matrix(const SparseMatrixRM& a) {
     break;
   case SpdSolverMethod::cholmod:
     if (!impl_->cholmod) impl_->cholmod.emplace();
-    impl_->column_major = a;  // symmetric: same entries, CHOLMOD wants CSC
+    impl_->column_major = a.sorted();  // symmetric: same entries, CHOLMOD wants CSC
     impl_->cholmod->compute(impl_->column_major);
     rbc::ensure_numerics(impl_->cholmod->info() == Eigen::Success, "CHOLMOD factorisation failed (matrix not SPD?)");
     break;
@@ -288,47 +296,50 @@ void SymmetricPairAssembler::reset(int n_unknowns) {
   pairs_.clear();
 }
 
-void SymmetricPairAssembler::build(SparseMatrixRM& a) {
-  const int n = static_cast<int>(diagonal_.size());
-  // First the off-diagonal entries, row by row in pair order (columns unsorted)...
-  unsorted_start_.resize(static_cast<std::size_t>(n) + 1);
-  unsorted_start_[0] = 0;
-  for (int i = 0; i < n; ++i)
-    unsorted_start_[static_cast<std::size_t>(i) + 1] = unsorted_start_[static_cast<std::size_t>(i)] + off_diagonal_count_[static_cast<std::size_t>(i) + 1];
-  const int off_nnz = unsorted_start_[static_cast<std::size_t>(n)];
-  unsorted_inner_.resize(static_cast<std::size_t>(off_nnz));
-  unsorted_values_.resize(static_cast<std::size_t>(off_nnz));
-  std::vector<int> fill(unsorted_start_.begin(), unsorted_start_.end() - 1);
+void SymmetricPairAssembler::build(SymmetricCsrMatrix& a) {
+  const auto n = diagonal_.size();
+  // Row r starts with its diagonal, then its off-diagonal entries in the order the pairs come:
+  // one scattered pass over the pairs, and none over the matrix to sort its rows.
+  a.outer_.resize(n + 1);
+  a.outer_[0] = 0;
+  for (std::size_t r = 0; r < n; ++r) a.outer_[r + 1] = a.outer_[r] + 1 + off_diagonal_count_[r + 1];
+  const auto nnz = static_cast<std::size_t>(a.outer_[n]);
+  a.inner_.resize(nnz);
+  a.value_.resize(nnz);
+  fill_.resize(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    const auto d = static_cast<std::size_t>(a.outer_[r]);
+    a.inner_[d] = static_cast<int>(r);
+    a.value_[d] = diagonal_[r];
+    fill_[r] = a.outer_[r] + 1;
+  }
   for (const auto& e : pairs_) {
-    auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(e.i)]++);
-    unsorted_inner_[k] = e.j;
-    unsorted_values_[k] = e.v;
-    k = static_cast<std::size_t>(fill[static_cast<std::size_t>(e.j)]++);
-    unsorted_inner_[k] = e.i;
-    unsorted_values_[k] = e.v;
+    auto k = static_cast<std::size_t>(fill_[static_cast<std::size_t>(e.i)]++);
+    a.inner_[k] = e.j;
+    a.value_[k] = e.v;
+    k = static_cast<std::size_t>(fill_[static_cast<std::size_t>(e.j)]++);
+    a.inner_[k] = e.i;
+    a.value_[k] = e.v;
   }
-  // ... then sorted into `a` by transposing once: scattering the rows by column visits them in
-  // increasing order, so every row of the transpose comes out sorted, and the matrix is symmetric,
-  // so the transpose is the matrix itself. O(nnz), no per-row sort. When source row r comes up,
-  // row r of `a` holds exactly its columns below r: its diagonal goes in next, with no separate
-  // strided pass over the arrays (at 100k particles they are ~36 MB, and every pass counts).
-  a.resize(n, n);
-  a.resizeNonZeros(off_nnz + n);
-  int* outer = a.outerIndexPtr();
-  int* inner = a.innerIndexPtr();
-  double* values = a.valuePtr();
-  for (int i = 0; i <= n; ++i) outer[i] = unsorted_start_[static_cast<std::size_t>(i)] + i;
-  std::copy(outer, outer + n, fill.begin());
-  for (int r = 0; r < n; ++r) {
-    const int d = fill[static_cast<std::size_t>(r)]++;
-    inner[d] = r;
-    values[d] = diagonal_[static_cast<std::size_t>(r)];
-    for (int k = unsorted_start_[static_cast<std::size_t>(r)]; k < unsorted_start_[static_cast<std::size_t>(r) + 1]; ++k) {
-      const int dst = fill[static_cast<std::size_t>(unsorted_inner_[static_cast<std::size_t>(k)])]++;
-      inner[dst] = r;
-      values[dst] = unsorted_values_[static_cast<std::size_t>(k)];
-    }
-  }
+}
+
+SymmetricCsrMatrix::SymmetricCsrMatrix(const SparseMatrixRM& a) {
+  SparseMatrixRM compressed = a;
+  compressed.makeCompressed();
+  const auto n = static_cast<std::size_t>(compressed.rows());
+  outer_.assign(compressed.outerIndexPtr(), compressed.outerIndexPtr() + n + 1);
+  inner_.assign(compressed.innerIndexPtr(), compressed.innerIndexPtr() + compressed.nonZeros());
+  value_.assign(compressed.valuePtr(), compressed.valuePtr() + compressed.nonZeros());
+}
+
+SparseMatrixRM SymmetricCsrMatrix::sorted() const {
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(value_.size());
+  for (Eigen::Index r = 0; r < rows(); ++r)
+    for (InnerIterator it(*this, r); it; ++it) t.emplace_back(static_cast<int>(r), static_cast<int>(it.col()), it.value());
+  SparseMatrixRM a(rows(), cols());
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
 }
 
 } // namespace rbc::mps

@@ -4,6 +4,8 @@
 // solver/mps/BENCHMARKS.md): Eigen's conjugate gradients with a Jacobi or an incomplete-
 // Cholesky preconditioner, warm-started from the caller's guess, or a CHOLMOD supernodal
 // Cholesky factorisation (SuiteSparse, through Eigen) as the direct reference.
+#include "solver/mps/symmetric_csr_matrix.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
@@ -55,9 +57,6 @@ struct SpdSolveReport {
   double solve_s = 0.0;
 };
 
-/// Row-major CSR storage; the systems are symmetric, so it is also their CSC form.
-using SparseMatrixRM = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-
 class SparseSpdSolver {
 public:
   explicit SparseSpdSolver(SpdSolverSettings settings = {});
@@ -68,8 +67,10 @@ public:
   /// For two_level_cg: the spatial aggregate of each unknown (see TwoLevelPreconditioner).
   void set_aggregates(std::vector<int> aggregate_of, int count);
 
-  /// Sets up the preconditioner or factorisation for A (kept until the next call).
-  /// Throws NumericalError if a factorisation fails (A not positive definite).
+  /// Sets up the preconditioner or factorisation for A, which must outlive the solves (it is not
+  /// copied). Throws NumericalError if a factorisation fails (A not positive definite).
+  void set_matrix(const SymmetricCsrMatrix& a);
+  /// The same for an Eigen matrix, which is copied (tests, the coupled-block path).
   void set_matrix(const SparseMatrixRM& a);
   /// x holds the initial guess on entry (CG warm start) and the solution on exit. Throws
   /// NumericalError if CG does not reach the tolerance within max_iterations.
@@ -98,9 +99,10 @@ private:
   SpdSolverMethod active_ = SpdSolverMethod::jacobi_cg;
 };
 
-/// Builds a symmetric CSR matrix from a diagonal and a list of off-diagonal pair entries
-/// (each pair once, stored at (i, j) and (j, i)), columns sorted within each row. Much cheaper
-/// than setFromTriplets for the ~15 pairs per particle of an MPS stencil.
+/// Builds a symmetric CSR matrix from a diagonal and a list of off-diagonal pair entries (each
+/// pair once, stored at (i, j) and (j, i)) in one pass over the pairs: each row holds its diagonal
+/// first, then its off-diagonal entries in pair order (SymmetricCsrMatrix). Much cheaper than
+/// setFromTriplets for the ~15 pairs per particle of an MPS stencil.
 class SymmetricPairAssembler {
 public:
   void reset(int n_unknowns);
@@ -112,16 +114,14 @@ public:
   }
   [[nodiscard]] double diagonal(int i) const { return diagonal_[static_cast<std::size_t>(i)]; }
   /// Writes the matrix into `a` (reusing its storage).
-  void build(SparseMatrixRM& a);
+  void build(SymmetricCsrMatrix& a);
 
 private:
   struct Entry { int i; int j; double v; };
   std::vector<double> diagonal_;
   std::vector<Entry> pairs_;
   std::vector<int> off_diagonal_count_;  ///< of row r at r + 1, counted as the pairs come (no extra pass over them)
-  std::vector<int> unsorted_start_;
-  std::vector<int> unsorted_inner_;
-  std::vector<double> unsorted_values_;
+  std::vector<int> fill_;
 };
 
 } // namespace rbc::mps

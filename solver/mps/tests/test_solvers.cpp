@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -55,7 +56,7 @@ TEST(SymmetricPairAssembler, MatchesTripletsAndReusesItsStorage) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0.1, 1.0);
   SymmetricPairAssembler as;
-  SparseMatrixRM a;
+  SymmetricCsrMatrix a;
   // A second, smaller build into the same assembler and matrix must not see the first's pairs or
   // counts. Its pairs (i, i + 2) for i = 0, 5, 10, ... leave rows 1, 3, 4, 6, ... with their diagonal only.
   struct Case { int n, row_step, first_offset, stride; };
@@ -79,14 +80,24 @@ TEST(SymmetricPairAssembler, MatchesTripletsAndReusesItsStorage) {
     as.build(a);
     b.setFromTriplets(t.begin(), t.end());
     ASSERT_EQ(a.rows(), n);
-    ASSERT_TRUE(a.isCompressed());
     ASSERT_EQ(a.nonZeros(), b.nonZeros());
-    EXPECT_EQ((Eigen::MatrixXd(a) - Eigen::MatrixXd(b)).cwiseAbs().maxCoeff(), 0.0) << "n = " << n;
-    for (int r = 0; r < n; ++r)
-      for (int k = a.outerIndexPtr()[r] + 1; k < a.outerIndexPtr()[r + 1]; ++k)
-        EXPECT_LT(a.innerIndexPtr()[k - 1], a.innerIndexPtr()[k]) << "row " << r << " of n = " << n;
+    const SparseMatrixRM sorted = a.sorted();
+    EXPECT_EQ((Eigen::MatrixXd(sorted) - Eigen::MatrixXd(b)).cwiseAbs().maxCoeff(), 0.0) << "n = " << n;
+    // The layout the one-pass build promises: the diagonal first, no column twice in a row; and
+    // sorted() gives Eigen the sorted rows it requires.
+    for (int r = 0; r < n; ++r) {
+      ASSERT_EQ(a.inner()[a.outer()[r]], r) << "row " << r << " of n = " << n;
+      std::vector<int> columns(a.inner() + a.outer()[r], a.inner() + a.outer()[r + 1]);
+      std::sort(columns.begin(), columns.end());
+      EXPECT_EQ(std::adjacent_find(columns.begin(), columns.end()), columns.end()) << "row " << r;
+      for (int k = sorted.outerIndexPtr()[r] + 1; k < sorted.outerIndexPtr()[r + 1]; ++k)
+        EXPECT_LT(sorted.innerIndexPtr()[k - 1], sorted.innerIndexPtr()[k]) << "row " << r << " of n = " << n;
+    }
+    // Its product is the matrix's.
+    Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+    EXPECT_LT((a * x - b * x).cwiseAbs().maxCoeff(), 1e-12 * (b * x).cwiseAbs().maxCoeff()) << "n = " << n;
     int diagonal_only = 0;
-    for (int r = 0; r < n; ++r) diagonal_only += a.outerIndexPtr()[r + 1] - a.outerIndexPtr()[r] == 1;
+    for (int r = 0; r < n; ++r) diagonal_only += a.outer()[r + 1] - a.outer()[r] == 1;
     if (c.row_step > 1) {
       EXPECT_GT(diagonal_only, 0) << "the case meant to have rows without a pair has none";
     }
@@ -118,7 +129,7 @@ TEST(SparseSpdSolver, AllMethodsAgreeOnViscousMatrix) {
 
 TEST(SparseSpdSolver, TwoLevelCoarseLevelIsKeptOnScheduleAndRebuiltWhenItWeakens) {
   const ImplicitViscousPredictor pred = predictor_on_small_channel();
-  const SparseMatrixRM& a = pred.matrix();
+  const SparseMatrixRM a = pred.matrix().sorted();
   const auto n = a.rows();
   std::vector<int> aggregates(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) aggregates[static_cast<std::size_t>(i)] = static_cast<int>(i / 16);
@@ -184,7 +195,7 @@ TEST(SparseSpdSolver, TwoLevelCoarseLevelIsKeptOnScheduleAndRebuiltWhenItWeakens
 
 TEST(SparseSpdSolver, PairedSolveMatchesComponentSolves) {
   const ImplicitViscousPredictor pred = predictor_on_small_channel();
-  const SparseMatrixRM& a = pred.matrix();
+  const SymmetricCsrMatrix& a = pred.matrix();
   const int m = pred.unknown_count();
   std::mt19937 rng(11);
   std::normal_distribution<double> g;
@@ -196,7 +207,7 @@ TEST(SparseSpdSolver, PairedSolveMatchesComponentSolves) {
   const Eigen::Map<const Eigen::VectorXd> bv(b.data(), 2 * m);
   const Eigen::VectorXd product = op * bv;
   const Eigen::Map<const Eigen::Matrix2Xd> paired(product.data(), 2, m);
-  // Bit for bit: each component's sum runs over the row's entries in the order of Eigen's product.
+  // Bit for bit: each component's sum runs over the row's entries in the order of the scalar product.
   for (int c = 0; c < 2; ++c) {
     const Eigen::VectorXd expected = a * b.row(c).transpose();
     EXPECT_EQ((paired.row(c).transpose() - expected).cwiseAbs().maxCoeff(), 0.0) << "component " << c;
