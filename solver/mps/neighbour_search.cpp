@@ -28,17 +28,12 @@ void NeighbourSearch::set_near_cutoff(double near_cutoff_m) {
   near_pairs_.clear();
 }
 
-void NeighbourSearch::rebuild(const Eigen::Matrix2Xd& position_m) {
-  list_pairs(position_m);
-  if (!has_near_) return;
-  near_pairs_.clear();
-  for (const auto& q : pairs_)
-    if (q.distance_m < near_cutoff_m_) near_pairs_.push_back(q);
-}
+void NeighbourSearch::rebuild(const Eigen::Matrix2Xd& position_m) { list_pairs(position_m); }
 
 void NeighbourSearch::list_pairs(const Eigen::Matrix2Xd& position_m) {
   const int n = static_cast<int>(position_m.cols());
   pairs_.clear();
+  near_pairs_.clear();
   if (n == 0) return;
   rbc::ensure_numerics(position_m.allFinite(), "neighbour search: non-finite particle position");
   const double y_min = position_m.row(1).minCoeff();
@@ -80,6 +75,8 @@ void NeighbourSearch::list_pairs(const Eigen::Matrix2Xd& position_m) {
   }
   const std::size_t expected = pairs_.capacity();
   pairs_.reserve(expected > 0 ? expected : static_cast<std::size_t>(n) * 16);
+  // The near list is filled as the pairs are found, in the same order (not by a second pass).
+  const double near_cutoff = has_near_ ? near_cutoff_m_ : 0.0;
 
   const double cutoff2 = cutoff_m_ * cutoff_m_;
   const double* xs = sorted_x_.data();
@@ -98,6 +95,7 @@ void NeighbourSearch::list_pairs(const Eigen::Matrix2Xd& position_m) {
         const double r = std::sqrt(r2);
         if (a < b) pairs_.push_back({Eigen::Vector2d(dx, dy), r, a, b});
         else pairs_.push_back({Eigen::Vector2d(-dx, -dy), r, b, a});
+        if (r < near_cutoff) near_pairs_.push_back(pairs_.back());
       }
     }
   };

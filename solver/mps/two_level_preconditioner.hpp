@@ -58,7 +58,10 @@ public:
     if (keep_coarse_ && inverse_diagonal_.size() == n) {
       for (Eigen::Index r = 0; r < a.outerSize(); ++r)
         for (typename MatrixType::InnerIterator it(a, r); it; ++it)
-          if (it.row() == it.col()) inverse_diagonal_[it.row()] = 1.0 / it.value();
+          if (it.row() == it.col()) {
+            inverse_diagonal_[it.row()] = 1.0 / it.value();
+            break;  // SymmetricCsrMatrix stores it first
+          }
       return *this;
     }
     inverse_diagonal_.resize(n);
