@@ -471,3 +471,41 @@ TEST(PressureSolver, LayerCoarseSpaceSolvesAnXAverageSourceInAFewIterations) {
   EXPECT_LT(2 * layers, squares);
   EXPECT_LT(2 * layers, jacobi);
 }
+
+TEST(PressureSolver, LayerCoarseSpaceStillConvergesOnALongWaveAlongX) {
+  // The other side of the layer default: a source that varies along x (one wave across the
+  // period) has no part in the layer space, so layers help it no more than Jacobi does, and
+  // squares of 4.2 d0 are the coarse space for such flows (BENCHMARKS.md). CG must still reach
+  // its tolerance with layers; the counts are printed for the record.
+  ChannelSpec spec = small_channel();
+  spec.cells_x = 60;
+  spec.fluid_layers = 60;
+  const ChannelLattice lattice(spec);
+  Particles p = lattice.build();
+  NeighbourSearch s(2.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  const auto k = KernelConstants::from_square_lattice(d0, 2.1);
+  p.number_density = number_density(p.size(), s.pairs(), k);
+  Eigen::Matrix2Xd u_star = p.velocity_m_s;
+  const double H = lattice.gap_m(), L = lattice.periodic_length_m();
+  for (int i = 0; i < p.size(); ++i)
+    if (is_mobile(p.type[static_cast<std::size_t>(i)]))
+      u_star(0, i) = 1e-3 * std::sin(2 * M_PI * p.position_m(0, i) / L) * std::sin(M_PI * p.position_m(1, i) / H);
+  auto solve = [&](SpdSolverMethod method, double length_over_d0, double height_over_d0) {
+    PressureSolverSettings ps;
+    ps.solver.method = method;
+    ps.aggregate_length_over_d0 = length_over_d0;
+    ps.aggregate_height_over_d0 = height_over_d0;
+    Particles q = p;
+    PressureSolver solver(k, ps);
+    solver.solve(q, u_star, s.pairs(), 4e-5);
+    EXPECT_LE(solver.last_report().relative_residual, 1e-6);
+    return std::make_pair(solver.last_report().iterations, q.pressure_Pa);
+  };
+  const auto [layers, p_layers] = solve(SpdSolverMethod::two_level_cg, std::numeric_limits<double>::infinity(), 1.0);
+  const auto [squares, p_squares] = solve(SpdSolverMethod::two_level_cg, 4.2, 4.2);
+  const auto [jacobi, p_jacobi] = solve(SpdSolverMethod::jacobi_cg, 1.0, 1.0);
+  std::printf("x-wave PPE source, CG iterations to 1e-6: layers %d, 4.2 d0 squares %d, Jacobi %d\n", layers, squares, jacobi);
+  EXPECT_LT((p_layers - p_squares).norm(), 1e-5 * p_squares.norm());
+  EXPECT_LT((p_layers - p_jacobi).norm(), 1e-5 * p_squares.norm());
+}
