@@ -2,8 +2,10 @@
 // Two-level additive preconditioner for Eigen's ConjugateGradient:
 //   M^-1 r = D^-1 r + P A_c^-1 P^T r,   A_c = P^T A P,
 // with D the diagonal of A (Jacobi) and P the piecewise-constant prolongation from spatial
-// aggregates of particles (the caller assigns each unknown an aggregate, e.g. a square of
-// 4 d0). The coarse level removes the long-wavelength error that Jacobi-CG needs O(N^1/2)
+// aggregates of particles (the caller assigns each unknown an aggregate: by default in the MPS
+// core a layer one particle row high across the period, which holds every function of y, the
+// content that dominates a channel flow's sources; or a square of ~4 d0 for flows with long
+// waves along x). The coarse level removes the long-wavelength error that Jacobi-CG needs O(N^1/2)
 // iterations for on the pressure Poisson equation, so the iteration count stays flat as the
 // domain grows (aggregation-based two-level methods: e.g. Notay, ETNA 37:123, 2010; Vanek,
 // Mandel & Brezina, Computing 56:179, 1996 for the smoothed variant). The coarse matrix is

@@ -1,7 +1,8 @@
 // Google Benchmark of the MPS step (issue 4): microseconds per particle-step of a periodic
 // shear channel at ~2,700 to ~100k particles, with the split of the step into neighbour
 // search, assembly and each solve as counters, and the solver comparison that chose the
-// default (Jacobi-CG vs incomplete-Cholesky CG vs CHOLMOD, on the step's own matrices).
+// default (Jacobi-CG vs incomplete-Cholesky CG vs CHOLMOD vs two-level CG, whose coarse space is the
+// solves' default, layers one particle row high; on the step's own matrices).
 #include "solver/mps/benchmarks/shear_channel_case.hpp"
 
 #include <benchmark/benchmark.h>
