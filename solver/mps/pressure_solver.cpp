@@ -39,6 +39,12 @@ void PressureSolver::solve(Particles& p, const Eigen::Matrix2Xd& u_star, const s
     }
   }
   const int m = static_cast<int>(particle.size());
+  if (m == 0) {  // nothing carries a pressure (the mean below would read an empty vector)
+    p.pressure_Pa.setZero();
+    report_ = {};
+    assembly_s_ = 0.0;
+    return;
+  }
 
   // Matrix: -<lap p> (SPD up to the constants).
   assembler_.reset(m);

@@ -34,8 +34,6 @@ struct PressureSolverSettings {
   double density_source_weight = 0.02;
   /// Relative diagonal compressibility epsilon (see the header comment).
   double relative_compressibility = 1.0e-8;
-  /// Jacobi CG warm-started from the previous pressure: relative residual 1e-6 leaves a
-  /// divergence error of ~1e-6 of the source; see BENCHMARKS.md for the measured choice.
   /// Two-level CG (Jacobi + an aggregation coarse level) on layers one particle row high,
   /// warm-started from the previous pressure: ~7 iterations per step from 2.9k to 100k particles,
   /// where Jacobi-CG needs 28 at 2.9k and grows with the domain side (29 -> 55 -> 108 -> 169),

@@ -70,6 +70,7 @@ public:
   /// Sets up the preconditioner or factorisation for A, which must outlive the solves (it is not
   /// copied). Throws NumericalError if a factorisation fails (A not positive definite).
   void set_matrix(const SymmetricCsrMatrix& a);
+  void set_matrix(const SymmetricCsrMatrix&& a) = delete;  ///< a temporary would dangle
   /// The same for an Eigen matrix, which is copied (tests, the coupled-block path).
   void set_matrix(const SparseMatrixRM& a);
   /// x holds the initial guess on entry (CG warm start) and the solution on exit. Throws

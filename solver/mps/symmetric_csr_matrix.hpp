@@ -77,7 +77,9 @@ public:
     return Eigen::Product<SymmetricCsrMatrix, Rhs, Eigen::AliasFreeProduct>(*this, x.derived());
   }
 
-  /// dst += alpha * A * src, each row summed in storage order.
+  /// dst += alpha * A * src, each row summed in storage order. The product is alias-free, as with
+  /// any Eigen matrix-free operator: `x = A * x` or `x -= A * x` would read x while writing it, so
+  /// the destination must be another vector.
   template <typename Dest> void add_product(Dest& dst, const Eigen::Ref<const Eigen::VectorXd>& src, double alpha) const {
     const int m = static_cast<int>(rows());
     const double* x = src.data();

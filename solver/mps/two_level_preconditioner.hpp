@@ -7,7 +7,7 @@
 // content that dominates a channel flow's sources; or a square of ~4 d0 for flows with long
 // waves along x). The coarse level removes the long-wavelength error that Jacobi-CG needs O(N^1/2)
 // iterations for on the pressure Poisson equation, so the iteration count stays flat as the
-// domain grows (aggregation-based two-level methods: e.g. Notay, ETNA 37:123, 2010; Vanek,
+// domain grows, for the error the coarse space holds (layers: none along x; BENCHMARKS.md) (aggregation-based two-level methods: e.g. Notay, ETNA 37:123, 2010; Vanek,
 // Mandel & Brezina, Computing 56:179, 1996 for the smoothed variant). The coarse matrix is
 // factorised with CHOLMOD's simplicial LDL^T in AMD order: its triangular solves, one per CG
 // iteration, took 0.16 ms at 6,400 coarse unknowns against 0.29 ms for Eigen's SimplicialLDLT
@@ -67,6 +67,8 @@ public:
       return *this;
     }
     inverse_diagonal_.resize(n);
+    info_ = Eigen::Success;
+    if (n == 0) return *this;  // nothing to factorise (CHOLMOD refuses a 0 x 0 matrix)
     const std::vector<int>& agg = *aggregate_of_;
     // Each row touches only a few aggregates: sum its entries per aggregate first, so the
     // triplet list is a few entries per row rather than one per non-zero.
@@ -104,6 +106,7 @@ public:
   /// solve() and solve_interleaved() are const but write to the factor's CHOLMOD workspace (its
   /// cholmod_common): one object must not be used by two threads at once.
   template <typename Rhs> Eigen::VectorXd solve(const Rhs& r) const {
+    if (r.size() == 0) return Eigen::VectorXd();
     const std::vector<int>& agg = *aggregate_of_;
     Eigen::VectorXd restricted = Eigen::VectorXd::Zero(count_);
     for (Eigen::Index i = 0; i < r.size(); ++i) restricted[agg[static_cast<std::size_t>(i)]] += r[i];
@@ -116,6 +119,7 @@ public:
   /// The same for both components of an interleaved vector (x of unknown u at 2u, y at 2u+1),
   /// with one coarse solve for the two (PairedComponentOperator's layout).
   [[nodiscard]] Eigen::VectorXd solve_interleaved(const Eigen::Ref<const Eigen::VectorXd>& r) const {
+    if (r.size() == 0) return Eigen::VectorXd();
     const std::vector<int>& agg = *aggregate_of_;
     const Eigen::Index m = r.size() / 2;
     Eigen::Matrix<double, Eigen::Dynamic, 2> restricted = Eigen::Matrix<double, Eigen::Dynamic, 2>::Zero(count_, 2);

@@ -89,6 +89,7 @@ TEST(NeighbourSearch, NearPairsAreTheCloserPairsInTheSameOrder) {
   EXPECT_EQ(&s.near_pairs(), &s.pairs()) << "without a near cutoff the near pairs are all pairs";
   s.set_near_cutoff(2.1);
   s.rebuild(x);
+  s.rebuild(x);  // a second rebuild must replace the near list, not add to it
   std::vector<std::pair<int, int>> expected;
   for (const auto& p : s.pairs())
     if (p.distance_m < 2.1) expected.emplace_back(p.i, p.j);

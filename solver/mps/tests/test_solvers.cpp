@@ -422,7 +422,27 @@ TEST(SpatialAggregates, BinSizesOutsideTheirRangeAreRefused) {
     ViscousPredictorSettings vs;
     vs.aggregate_length_over_d0 = bad;
     EXPECT_THROW(ImplicitViscousPredictor(k, walls, d0, vs), rbc::InputError) << bad;
+    vs = {};
+    vs.aggregate_height_over_d0 = bad;
+    EXPECT_THROW(ImplicitViscousPredictor(k, walls, d0, vs), rbc::InputError) << bad;
   }
+  // Only the length may be infinite (layers); the messages name the key.
+  auto message = [](auto make) {
+    try {
+      make();
+    } catch (const rbc::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  PressureSolverSettings infinite_height;
+  infinite_height.aggregate_height_over_d0 = std::numeric_limits<double>::infinity();
+  EXPECT_NE(message([&] { PressureSolver(k, infinite_height); }).find("aggregate_height_over_d0"), std::string::npos);
+  ViscousPredictorSettings tall;
+  tall.aggregate_height_over_d0 = 200.0;
+  const std::string viscous = message([&] { ImplicitViscousPredictor(k, walls, d0, tall); });
+  EXPECT_NE(viscous.find("viscous predictor"), std::string::npos) << viscous;
+  EXPECT_NE(viscous.find("aggregate_height_over_d0"), std::string::npos) << viscous;
   PressureSolverSettings minus_infinity;
   minus_infinity.aggregate_length_over_d0 = -std::numeric_limits<double>::infinity();
   try {
@@ -474,9 +494,9 @@ TEST(PressureSolver, LayerCoarseSpaceSolvesAnXAverageSourceInAFewIterations) {
 
 TEST(PressureSolver, LayerCoarseSpaceStillConvergesOnALongWaveAlongX) {
   // The other side of the layer default: a source that varies along x (one wave across the
-  // period) has no part in the layer space, so layers help it no more than Jacobi does, and
-  // squares of 4.2 d0 are the coarse space for such flows (BENCHMARKS.md). CG must still reach
-  // its tolerance with layers; the counts are printed for the record.
+  // period) has no part in the layer space, so layers do not help it (here they need ~20 % more
+  // iterations than Jacobi-CG), and squares of 4.2 d0 are the coarse space for such flows
+  // (BENCHMARKS.md). CG must still reach its tolerance with layers, and not fall far behind.
   ChannelSpec spec = small_channel();
   spec.cells_x = 60;
   spec.fluid_layers = 60;
@@ -506,6 +526,78 @@ TEST(PressureSolver, LayerCoarseSpaceStillConvergesOnALongWaveAlongX) {
   const auto [squares, p_squares] = solve(SpdSolverMethod::two_level_cg, 4.2, 4.2);
   const auto [jacobi, p_jacobi] = solve(SpdSolverMethod::jacobi_cg, 1.0, 1.0);
   std::printf("x-wave PPE source, CG iterations to 1e-6: layers %d, 4.2 d0 squares %d, Jacobi %d\n", layers, squares, jacobi);
+  EXPECT_LT(layers, 2 * jacobi);
   EXPECT_LT((p_layers - p_squares).norm(), 1e-5 * p_squares.norm());
   EXPECT_LT((p_layers - p_jacobi).norm(), 1e-5 * p_squares.norm());
+}
+
+TEST(TwoLevelPreconditioner, KeptCoarseLevelRenewsTheJacobiPartExactly) {
+  // M^-1 = D^-1 + P A_c^-1 P^T: keeping the coarse level of A1 for A2 must give D2^-1 + P A_c1^-1 P^T,
+  // whatever the position of the diagonal in a row (first in the assembler's rows, anywhere in a
+  // copy of an Eigen matrix, here one with sorted rows).
+  const ImplicitViscousPredictor pred = predictor_on_small_channel();
+  const SparseMatrixRM a1 = pred.matrix().sorted();
+  SparseMatrixRM a2 = a1;
+  for (Eigen::Index i = 0; i < a2.rows(); ++i) a2.coeffRef(i, i) *= 1.0 + 0.01 * static_cast<double>(i % 7);
+  const auto n = a1.rows();
+  auto aggregates = std::make_shared<std::vector<int>>(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) (*aggregates)[static_cast<std::size_t>(i)] = static_cast<int>(i / 16);
+  const int count = static_cast<int>((n + 15) / 16);
+  Eigen::VectorXd r(n);
+  for (Eigen::Index i = 0; i < n; ++i) r[i] = std::sin(0.37 * static_cast<double>(i)) + 0.5;
+  for (const SymmetricCsrMatrix& m1 : {pred.matrix(), SymmetricCsrMatrix(a1)}) {
+    ASSERT_EQ((m1.sorted() - a1).norm(), 0.0);
+    TwoLevelPreconditioner fresh;
+    fresh.set_aggregates(aggregates, count);
+    fresh.compute(m1);
+    TwoLevelPreconditioner kept;
+    kept.set_aggregates(aggregates, count);
+    kept.compute(m1);
+    kept.keep_coarse_level(true);
+    const SymmetricCsrMatrix m2(a2);
+    kept.compute(m2);
+    const Eigen::VectorXd expected = fresh.solve(r) + (a2.diagonal().cwiseInverse() - a1.diagonal().cwiseInverse()).cwiseProduct(r);
+    EXPECT_LT((kept.solve(r) - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(SymmetricCsrMatrix, ScaledProductsAndACopyOfAnUncompressedEigenMatrix) {
+  // An Eigen matrix filled by insert() is not compressed; the copy must hold only its entries.
+  SparseMatrixRM e(4, 4);
+  const double entries[][3] = {{0, 0, 4}, {0, 2, -1}, {1, 1, 3}, {2, 0, -1}, {2, 2, 5}, {3, 3, 2}};
+  for (const auto& t : entries) e.insert(static_cast<int>(t[0]), static_cast<int>(t[1])) = t[2];
+  ASSERT_FALSE(e.isCompressed());
+  const SymmetricCsrMatrix a(e);
+  EXPECT_EQ(a.nonZeros(), 6);
+  EXPECT_EQ((a.sorted() - e).norm(), 0.0);
+  // A product subtracted, which reaches SymmetricCsrMatrix::add_product with alpha = -1.
+  const Eigen::VectorXd x = Eigen::Vector4d(1.0, -2.0, 0.5, 3.0);
+  const Eigen::VectorXd ex = e * x;
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(4, 1.0);
+  y.noalias() -= a * x;
+  EXPECT_LT((y - (Eigen::VectorXd::Constant(4, 1.0) - ex)).norm(), 1e-14);
+  EXPECT_LT((Eigen::VectorXd(a * x) - ex).norm(), 1e-14);
+}
+
+TEST(ImplicitViscousPredictor, NoUnknownsWithTheDefaultSolvers) {
+  // A configuration without fluid (every mobile particle made a dummy) or without any pressure
+  // unknown must not reach CHOLMOD with a 0 x 0 coarse matrix or take the mean of nothing.
+  const ChannelSpec spec = small_channel();
+  const ChannelLattice lattice(spec);
+  Particles p = lattice.build();
+  for (auto& t : p.type)
+    if (is_mobile(t)) t = ParticleType::dummy;
+  NeighbourSearch s(3.1 * d0, spec.cells_x * d0);
+  s.rebuild(p.position_m);
+  ImplicitViscousPredictor pred(KernelConstants::from_square_lattice(d0, 3.1), lattice.walls(), d0);
+  pred.assemble(p, s.pairs(), 4e-5);
+  EXPECT_EQ(pred.unknown_count(), 0);
+  const Eigen::Matrix2Xd u = pred.solve(p, Eigen::Matrix2Xd::Zero(2, p.size()));
+  EXPECT_EQ(u, p.velocity_m_s);
+  for (auto& t : p.type) t = ParticleType::dummy;
+  const auto k = KernelConstants::from_square_lattice(d0, 2.1);
+  p.number_density = number_density(p.size(), s.pairs(), k);
+  p.pressure_Pa.setConstant(3.0);
+  PressureSolver(k).solve(p, u, s.pairs(), 4e-5);
+  EXPECT_EQ(p.pressure_Pa.cwiseAbs().maxCoeff(), 0.0);
 }
