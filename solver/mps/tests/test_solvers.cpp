@@ -17,6 +17,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 
 using namespace rbc::mps;
 
@@ -50,6 +51,33 @@ ImplicitViscousPredictor predictor_on_small_channel() {
   pred.assemble(p, s.pairs(), 4e-5);
   return pred;
 }
+/// A resting channel lattice with its pressure-kernel pairs and number density, on which the
+/// coarse-space tests solve the PPE for a prescribed u* with each method and coarse space.
+struct PressureCoarseSpaceCase {
+  explicit PressureCoarseSpaceCase(const ChannelSpec& spec)
+      : lattice(spec), p(lattice.build()), search(2.1 * d0, spec.cells_x * d0),
+        kernel(KernelConstants::from_square_lattice(d0, 2.1)), u_star(p.velocity_m_s) {
+    search.rebuild(p.position_m);
+    p.number_density = number_density(p.size(), search.pairs(), kernel);
+  }
+  /// CG iterations to the default 1e-6, and the pressure.
+  std::pair<int, Eigen::VectorXd> solve(SpdSolverMethod method, double length_over_d0, double height_over_d0) const {
+    PressureSolverSettings ps;
+    ps.solver.method = method;
+    ps.aggregate_length_over_d0 = length_over_d0;
+    ps.aggregate_height_over_d0 = height_over_d0;
+    Particles q = p;
+    PressureSolver solver(kernel, ps);
+    solver.solve(q, u_star, search.pairs(), 4e-5);
+    EXPECT_LE(solver.last_report().relative_residual, 1e-6);
+    return {solver.last_report().iterations, q.pressure_Pa};
+  }
+  ChannelLattice lattice;
+  Particles p;
+  NeighbourSearch search;
+  KernelConstants kernel;
+  Eigen::Matrix2Xd u_star;
+};
 } // namespace
 
 TEST(SymmetricPairAssembler, MatchesTripletsAndReusesItsStorage) {
@@ -462,30 +490,13 @@ TEST(PressureSolver, LayerCoarseSpaceSolvesAnXAverageSourceInAFewIterations) {
   // squares of 4.2 d0, whose piecewise-constant interpolation jumps across every square.
   ChannelSpec spec = small_channel();
   spec.fluid_layers = 60;
-  const ChannelLattice lattice(spec);
-  Particles p = lattice.build();
-  NeighbourSearch s(2.1 * d0, spec.cells_x * d0);
-  s.rebuild(p.position_m);
-  const auto k = KernelConstants::from_square_lattice(d0, 2.1);
-  p.number_density = number_density(p.size(), s.pairs(), k);
-  Eigen::Matrix2Xd u_star = p.velocity_m_s;
-  const double H = lattice.gap_m();
-  for (int i = 0; i < p.size(); ++i)
-    if (is_mobile(p.type[static_cast<std::size_t>(i)])) u_star(1, i) = 1e-3 * std::sin(M_PI * p.position_m(1, i) / H);
-  auto iterations = [&](SpdSolverMethod method, double length_over_d0, double height_over_d0) {
-    PressureSolverSettings ps;
-    ps.solver.method = method;
-    ps.aggregate_length_over_d0 = length_over_d0;
-    ps.aggregate_height_over_d0 = height_over_d0;
-    Particles q = p;
-    PressureSolver solver(k, ps);
-    solver.solve(q, u_star, s.pairs(), 4e-5);
-    EXPECT_LE(solver.last_report().relative_residual, 1e-6);
-    return solver.last_report().iterations;
-  };
-  const int layers = iterations(SpdSolverMethod::two_level_cg, std::numeric_limits<double>::infinity(), 1.0);
-  const int squares = iterations(SpdSolverMethod::two_level_cg, 4.2, 4.2);
-  const int jacobi = iterations(SpdSolverMethod::jacobi_cg, 1.0, 1.0);
+  PressureCoarseSpaceCase c(spec);
+  const double H = c.lattice.gap_m();
+  for (int i = 0; i < c.p.size(); ++i)
+    if (is_mobile(c.p.type[static_cast<std::size_t>(i)])) c.u_star(1, i) = 1e-3 * std::sin(M_PI * c.p.position_m(1, i) / H);
+  const int layers = c.solve(SpdSolverMethod::two_level_cg, std::numeric_limits<double>::infinity(), 1.0).first;
+  const int squares = c.solve(SpdSolverMethod::two_level_cg, 4.2, 4.2).first;
+  const int jacobi = c.solve(SpdSolverMethod::jacobi_cg, 1.0, 1.0).first;
   std::printf("y-only PPE source, CG iterations to 1e-6: layers %d, 4.2 d0 squares %d, Jacobi %d\n", layers, squares, jacobi);
   EXPECT_LE(layers, 8);
   EXPECT_LT(2 * layers, squares);
@@ -500,31 +511,14 @@ TEST(PressureSolver, LayerCoarseSpaceStillConvergesOnALongWaveAlongX) {
   ChannelSpec spec = small_channel();
   spec.cells_x = 60;
   spec.fluid_layers = 60;
-  const ChannelLattice lattice(spec);
-  Particles p = lattice.build();
-  NeighbourSearch s(2.1 * d0, spec.cells_x * d0);
-  s.rebuild(p.position_m);
-  const auto k = KernelConstants::from_square_lattice(d0, 2.1);
-  p.number_density = number_density(p.size(), s.pairs(), k);
-  Eigen::Matrix2Xd u_star = p.velocity_m_s;
-  const double H = lattice.gap_m(), L = lattice.periodic_length_m();
-  for (int i = 0; i < p.size(); ++i)
-    if (is_mobile(p.type[static_cast<std::size_t>(i)]))
-      u_star(0, i) = 1e-3 * std::sin(2 * M_PI * p.position_m(0, i) / L) * std::sin(M_PI * p.position_m(1, i) / H);
-  auto solve = [&](SpdSolverMethod method, double length_over_d0, double height_over_d0) {
-    PressureSolverSettings ps;
-    ps.solver.method = method;
-    ps.aggregate_length_over_d0 = length_over_d0;
-    ps.aggregate_height_over_d0 = height_over_d0;
-    Particles q = p;
-    PressureSolver solver(k, ps);
-    solver.solve(q, u_star, s.pairs(), 4e-5);
-    EXPECT_LE(solver.last_report().relative_residual, 1e-6);
-    return std::make_pair(solver.last_report().iterations, q.pressure_Pa);
-  };
-  const auto [layers, p_layers] = solve(SpdSolverMethod::two_level_cg, std::numeric_limits<double>::infinity(), 1.0);
-  const auto [squares, p_squares] = solve(SpdSolverMethod::two_level_cg, 4.2, 4.2);
-  const auto [jacobi, p_jacobi] = solve(SpdSolverMethod::jacobi_cg, 1.0, 1.0);
+  PressureCoarseSpaceCase c(spec);
+  const double H = c.lattice.gap_m(), L = c.lattice.periodic_length_m();
+  for (int i = 0; i < c.p.size(); ++i)
+    if (is_mobile(c.p.type[static_cast<std::size_t>(i)]))
+      c.u_star(0, i) = 1e-3 * std::sin(2 * M_PI * c.p.position_m(0, i) / L) * std::sin(M_PI * c.p.position_m(1, i) / H);
+  const auto [layers, p_layers] = c.solve(SpdSolverMethod::two_level_cg, std::numeric_limits<double>::infinity(), 1.0);
+  const auto [squares, p_squares] = c.solve(SpdSolverMethod::two_level_cg, 4.2, 4.2);
+  const auto [jacobi, p_jacobi] = c.solve(SpdSolverMethod::jacobi_cg, 1.0, 1.0);
   std::printf("x-wave PPE source, CG iterations to 1e-6: layers %d, 4.2 d0 squares %d, Jacobi %d\n", layers, squares, jacobi);
   EXPECT_LT(layers, 2 * jacobi);
   EXPECT_LT((p_layers - p_squares).norm(), 1e-5 * p_squares.norm());
